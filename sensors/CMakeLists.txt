@@ -1,5 +1,16 @@
 # One library per sensor family; heavy dependencies stay inside each.
+find_package(embree 3.13 CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+
 gauntlet_library(gauntlet_sensors_imu ${CMAKE_CURRENT_SOURCE_DIR}/imu PUBLIC gauntlet_core)
+# The participating medium (smoke, fog, dust) every sensor looks through.
+gauntlet_library(gauntlet_sensors_environment ${CMAKE_CURRENT_SOURCE_DIR}/environment
+                 PUBLIC gauntlet_core)
+# Embree ray-cast LiDAR; Embree, TBB and MuJoCo stay private.
+gauntlet_library(gauntlet_sensors_lidar ${CMAKE_CURRENT_SOURCE_DIR}/lidar
+                 PUBLIC gauntlet_core gauntlet_sensors_environment
+                 PRIVATE gauntlet_sim embree TBB::tbb mujoco::mujoco)
 
 add_library(gauntlet_sensors INTERFACE)
-target_link_libraries(gauntlet_sensors INTERFACE gauntlet_sensors_imu)
+target_link_libraries(gauntlet_sensors INTERFACE gauntlet_sensors_imu gauntlet_sensors_environment
+                      gauntlet_sensors_lidar)

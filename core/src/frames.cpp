@@ -71,4 +71,9 @@ double WrapAngle(double angle_rad) {
   return a - kPi;
 }
 
+Pose Interpolate(const Pose& a, const Pose& b, double u) {
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  return MakePose(qa.slerp(u, qb), (1.0 - u) * a.translation() + u * b.translation());
+}
+
 }  // namespace gauntlet

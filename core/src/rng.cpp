@@ -63,4 +63,28 @@ double RandomStream::Normal() {
   return r * std::cos(phi);
 }
 
+CounterRandom::CounterRandom(std::uint64_t seed, std::string_view sensor, std::string_view stream) {
+  std::uint64_t x = seed ^ Rotl(HashName(sensor), 17) ^ Rotl(HashName(stream), 41);
+  key_ = SplitMix64(x);
+}
+
+std::uint64_t CounterRandom::U64(std::uint64_t i) const {
+  std::uint64_t x = key_ + i * 0x9E3779B97F4A7C15ULL;
+  return SplitMix64(x);
+}
+
+double CounterRandom::Uniform(std::uint64_t i) const {
+  return static_cast<double>(U64(i) >> 11) * 0x1.0p-53;
+}
+
+double CounterRandom::Normal(std::uint64_t i) const { return NormalPair(i).first; }
+
+CounterRandom::Pair CounterRandom::NormalPair(std::uint64_t i) const {
+  const double u1 = 1.0 - Uniform(2 * i);  // (0, 1]: no log(0)
+  const double u2 = Uniform(2 * i + 1);
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  const double phi = 2.0 * std::numbers::pi * u2;
+  return {r * std::cos(phi), r * std::sin(phi)};
+}
+
 }  // namespace gauntlet

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,18 +31,28 @@
 #include "gauntlet/reports/html_report.h"
 #include "gauntlet/reports/imu_csv.h"
 #include "gauntlet/reports/junit.h"
+#include "gauntlet/reports/pcd.h"
 #include "gauntlet/reports/report_json.h"
 #include "gauntlet/reports/text_file.h"
 #include "gauntlet/reports/tum.h"
 #include "gauntlet/sensors/imu_model.h"
+#include "gauntlet/sensors/lidar.h"
 #include "gauntlet/sim/simulation.h"
 #include "gauntlet/sim/world_info.h"
+#include "degradations.h"
 
 namespace gauntlet::harness {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+// The counts of one LiDAR scan (for the sensor metrics).
+struct LidarScanRecord {
+  std::size_t lidar = 0;  // index in scenario.sensors.lidars
+  Timestamp t_start = 0;
+  sensors::LidarScanStats stats;
+};
 
 // Everything one seed produced.
 struct SeedRun {
@@ -50,22 +61,12 @@ struct SeedRun {
   std::vector<Trajectory> estimates;           // one per scenario estimator
   std::vector<ImuSample> imu;                  // the measured IMU stream
   estimator::EstimatorContext context;         // what the estimators were told
+  std::vector<LidarScanRecord> lidar_scans;    // every LiDAR's scans, in arrival order
   double wall_s = 0.0;
 };
 
 Pose PlacementPose(const WorldPlacement& world) {
   return MakePose(RotZ(world.yaw_deg * std::numbers::pi / 180.0), world.offset_m);
-}
-
-// Product of the noise factors of the imu_noise_scale events active at t.
-double ImuNoiseScaleAt(const Scenario& scenario, double t_s) {
-  double scale = 1.0;
-  for (const auto& event : scenario.degradations) {
-    if (event.type == "imu_noise_scale" && t_s >= event.from_s && t_s < event.to_s) {
-      scale *= event.params.at("factor");
-    }
-  }
-  return scale;
 }
 
 estimator::EstimatorContext MakeContext(const sensors::ImuConfig& imu, const Pose& X_BI,
@@ -172,6 +173,10 @@ class EstimatorBank {
     }
   }
 
+  void AddLidar(const LidarScan& scan) {
+    for (auto& e : estimators_) e->AddLidar(scan);
+  }
+
   std::vector<Trajectory> TakeTrajectories() { return std::move(trajectories_); }
 
  private:
@@ -179,7 +184,99 @@ class EstimatorBank {
   std::vector<Trajectory> trajectories_;
 };
 
-SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::int64_t>* progress) {
+// One LiDAR in the run loop: the sensor, the physics samples of the scan
+// under way, and the bodies whose poses the scan needs.
+struct LidarRig {
+  std::unique_ptr<sensors::Lidar> lidar;
+  std::vector<int> moving_ids;  // simulation body ids, lidar->moving_bodies() order
+  std::vector<sensors::LidarMotionSample> motion;
+  std::int64_t index = 0;  // next scan
+  Timestamp start = 0;     // its start time
+};
+
+// A scan waiting to reach the estimators at its arrival time (the end of its
+// sweep, when a driver publishes it).
+struct PendingScan {
+  Timestamp arrival = 0;
+  LidarScan scan;
+};
+
+std::vector<LidarRig> MakeLidars(const Scenario& scenario, const sim::Simulation& sim, std::uint64_t seed) {
+  std::vector<LidarRig> rigs;
+  for (const sensors::LidarConfig& config : scenario.sensors.lidars) {
+    LidarRig rig;
+    // One thread per LiDAR: seeds already run in parallel, and the output
+    // does not depend on the thread count.
+    rig.lidar = std::make_unique<sensors::Lidar>(config, sim.mjcf(), "base", sim.MountInBody(config.mount),
+                                                 seed, 1);
+    for (const auto& name : rig.lidar->moving_bodies()) rig.moving_ids.push_back(sim.FindBody(name));
+    rigs.push_back(std::move(rig));
+  }
+  return rigs;
+}
+
+// Adds the physics sample at t to every LiDAR; casts each scan whose sweep
+// is complete into `pending` (and `staging` when recording).
+void StepLidars(std::vector<LidarRig>& rigs, const sim::Simulation& sim, const GroundTruthState& truth,
+                const Scenario& scenario, const sensors::Medium& medium, const fs::path& staging,
+                std::vector<PendingScan>& pending, std::vector<LidarScanRecord>& records) {
+  for (std::size_t r = 0; r < rigs.size(); ++r) {
+    LidarRig& rig = rigs[r];
+    sensors::LidarMotionSample sample;
+    sample.t = truth.t;
+    sample.X_WB = truth.X_WB;
+    for (const int id : rig.moving_ids) sample.X_W_moving.push_back(sim.BodyPose(id));
+    rig.motion.push_back(std::move(sample));
+    const Timestamp end = rig.start + rig.lidar->period();
+    if (truth.t < end) continue;
+    sensors::LabeledScan scan = rig.lidar->Scan(rig.index, rig.start, rig.motion, medium,
+                                                LidarOcclusionAt(scenario, ToSeconds(rig.start)));
+    records.push_back({r, rig.start, scan.stats});
+    if (!staging.empty()) {
+      std::vector<std::uint8_t> labels(scan.labels.size());
+      for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<std::uint8_t>(scan.labels[i]);
+      reports::WritePcd(staging / rig.lidar->config().name / (std::to_string(rig.start) + ".pcd"),
+                        scan.scan, labels);
+    }
+    pending.push_back({end, std::move(scan.scan)});
+    // The next sweep starts where this one ended: keep the sample at its start.
+    rig.motion.erase(rig.motion.begin(), rig.motion.end() - 1);
+    ++rig.index;
+    rig.start = end;
+  }
+}
+
+// The counts of a recorded scan, from its labels (a ray has at most one
+// return of each label).
+sensors::LidarScanStats StatsOf(const reports::PcdScan& pcd, const sensors::LidarConfig& lidar) {
+  sensors::LidarScanStats stats;
+  stats.rays = lidar.RaysPerScan();
+  for (std::size_t i = 0; i < pcd.labels.size(); ++i) {
+    const auto label = static_cast<sensors::ReturnLabel>(pcd.labels[i]);
+    stats.hard_returns += label == sensors::ReturnLabel::kHardTarget;
+    stats.medium_returns += label == sensors::ReturnLabel::kMedium;
+    stats.cover_returns += label == sensors::ReturnLabel::kSensorCover;
+    stats.intensity_sum += pcd.scan.points[i].intensity;
+  }
+  stats.points = static_cast<std::int64_t>(pcd.labels.size());
+  return stats;
+}
+
+// Feeds the pending scans that arrive before `t` to the estimators.
+void DeliverScans(std::vector<PendingScan>& pending, Timestamp t, EstimatorBank& bank) {
+  std::stable_sort(pending.begin(), pending.end(),
+                   [](const PendingScan& a, const PendingScan& b) { return a.arrival < b.arrival; });
+  std::size_t delivered = 0;
+  while (delivered < pending.size() && pending[delivered].arrival <= t) {
+    bank.AddLidar(pending[delivered].scan);
+    ++delivered;
+  }
+  pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(delivered));
+}
+
+// `staging`: where recorded scans go during the run ("" records nothing).
+SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::int64_t>* progress,
+                const fs::path& staging) {
   const auto wall_start = std::chrono::steady_clock::now();
   sim::SimulationConfig config;
   config.world = scenario.world.name;
@@ -194,6 +291,9 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
   sensors::ImuModel imu(imu_config, seed);
   const auto imu_every = static_cast<std::int64_t>(std::llround(scenario.physics_rate_hz / imu_config.rate_hz));
   const auto steps = static_cast<std::int64_t>(std::llround(scenario.duration_s * scenario.physics_rate_hz));
+  std::vector<LidarRig> lidars = MakeLidars(scenario, sim, seed);
+  const sensors::Medium medium = BuildMedium(scenario);
+  std::vector<PendingScan> pending;
 
   SeedRun run;
   run.seed = seed;
@@ -213,6 +313,10 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
   const std::int64_t window_end = imu_every - 1 - half;  // offset of a window's last step
   for (std::int64_t k = 0; k < steps + imu_every; ++k) {
     const sim::SimSample sample = sim.Step();
+    // LiDAR sweeps end within the run (a scan ending after it is not cast).
+    if (sample.truth.t <= FromSeconds(scenario.duration_s)) {
+      StepLidars(lidars, sim, sample.truth, scenario, medium, staging, pending, run.lidar_scans);
+    }
     if (k % imu_every == 0) centre_truth = sample.truth;
     window.push_back(sample);
     if (k < window_end || (k - window_end) % imu_every != 0) continue;
@@ -236,6 +340,8 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
       run.context = ContextFromJson(ContextJson(MakeContext(imu_config, sim.X_BI(), centre_truth)));
       bank.emplace(scenario.estimators, run.context, run.truth.capacity());
     }
+    // Scans that arrived before this IMU sample go first (timestamp order).
+    DeliverScans(pending, centre_truth.t - 1, *bank);
     run.imu.push_back(imu.Measure(centre_truth.t, w_mean, f_mean));
     run.truth.push_back(centre_truth);
     bank->AddImu(run.imu.back());
@@ -293,7 +399,9 @@ std::map<std::string, double> SensorMetrics(const std::vector<ImuSample>& imu,
                                             const sensors::ImuConfig& config) {
   std::map<std::string, double> out;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& name : SensorMetricNames()) out[name] = nan;
+  for (const auto& name : SensorMetricNames()) {
+    if (name.rfind("imu_", 0) == 0) out[name] = nan;
+  }
   if (imu.size() < 1000) return out;
   const double dt = 1.0 / config.rate_hz;
   const auto clusters = eval::LogSpacedClusterSizes(imu.size(), 10);
@@ -340,7 +448,45 @@ std::map<std::string, std::string> SensorMetricDefinitions() {
       {"imu_accel_noise_density_ratio", "imu_accel_noise_density divided by the configured accelerometer noise density"},
       {"imu_gyro_random_walk_ratio", "imu_gyro_random_walk divided by the configured gyro random walk"},
       {"imu_accel_random_walk_ratio", "imu_accel_random_walk divided by the configured accelerometer random walk"},
+      {"lidar_hard_return_fraction", "fraction of LiDAR rays with a return from a hard target (label 0), every LiDAR, scans starting in the window"},
+      {"lidar_medium_return_fraction", "fraction of LiDAR rays with a soft return from smoke, fog or dust (label 1)"},
+      {"lidar_cover_return_fraction", "fraction of LiDAR rays returned by a cover over the aperture (label 2)"},
+      {"lidar_mean_intensity", "mean intensity (0-255) of the LiDAR points"},
+      {"lidar_points_per_scan", "mean number of LiDAR points per scan"},
   };
+}
+
+// LiDAR metrics over the scans that start inside `window` (all when empty;
+// an interval [from, to] takes scans starting in [from, to), as an event is
+// active over [from_s, to_s)),
+// every LiDAR of the scenario together: fractions of rays with a hard,
+// medium or cover return, the mean intensity of the points and the points
+// per scan. NaN when no scan falls in the window.
+std::map<std::string, double> LidarMetrics(const std::vector<LidarScanRecord>& scans,
+                                           const std::vector<eval::Interval>& window) {
+  sensors::LidarScanStats sum;
+  std::int64_t count = 0;
+  for (const auto& scan : scans) {
+    const bool inside = window.empty() || std::any_of(window.begin(), window.end(), [&](const eval::Interval& i) {
+      return scan.t_start >= i.from && scan.t_start < i.to;
+    });
+    if (!inside) continue;
+    ++count;
+    sum.rays += scan.stats.rays;
+    sum.hard_returns += scan.stats.hard_returns;
+    sum.medium_returns += scan.stats.medium_returns;
+    sum.cover_returns += scan.stats.cover_returns;
+    sum.intensity_sum += scan.stats.intensity_sum;
+    sum.points += scan.stats.points;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto ratio = [&](double a, double b) { return b > 0.0 ? a / b : nan; };
+  const auto rays = static_cast<double>(sum.rays);
+  return {{"lidar_hard_return_fraction", ratio(static_cast<double>(sum.hard_returns), rays)},
+          {"lidar_medium_return_fraction", ratio(static_cast<double>(sum.medium_returns), rays)},
+          {"lidar_cover_return_fraction", ratio(static_cast<double>(sum.cover_returns), rays)},
+          {"lidar_mean_intensity", ratio(sum.intensity_sum, static_cast<double>(sum.points))},
+          {"lidar_points_per_scan", ratio(static_cast<double>(sum.points), static_cast<double>(count))}};
 }
 
 bool IsSensorMetric(const std::string& metric) {
@@ -348,6 +494,9 @@ bool IsSensorMetric(const std::string& metric) {
   return std::find(names.begin(), names.end(), metric) != names.end();
 }
 
+
+// Folder under a run's output where recorded scans wait for the run to end.
+constexpr const char* kStagingDir = ".recording";
 
 // Where seed `index` of a run writes: the folder itself for the first seed,
 // seeds/<seed>/ for the others.
@@ -411,15 +560,32 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
     report.estimators.push_back(std::move(result));
   }
 
+  // Sensor metrics of each seed over the whole run: the LiDAR's always, the
+  // IMU's (an Allan analysis) when an assertion asks for them.
+  std::vector<std::map<std::string, double>> sensor_metrics(runs.size());
+  const bool imu_asked = std::any_of(scenario.expect.begin(), scenario.expect.end(), [](const auto& a) {
+    return a.metric.rfind("imu_", 0) == 0;
+  });
+  for (std::size_t s = 0; s < runs.size(); ++s) {
+    if (imu_asked) sensor_metrics[s] = SensorMetrics(runs[s].imu, scenario.sensors.imu);
+    if (!scenario.sensors.lidars.empty()) {
+      for (const auto& [name, value] : LidarMetrics(runs[s].lidar_scans, {})) sensor_metrics[s][name] = value;
+    }
+  }
+  if (!imu_asked && scenario.sensors.lidars.empty()) sensor_metrics.clear();
+
   // Assertions: each estimator it names (all when none), metric over its window.
-  std::vector<std::map<std::string, double>> sensor_metrics;
   for (const auto& a : scenario.expect) {
     if (IsSensorMetric(a.metric)) {
-      if (sensor_metrics.empty()) {
-        for (const auto& run : runs) sensor_metrics.push_back(SensorMetrics(run.imu, scenario.sensors.imu));
-      }
       std::vector<double> values;
-      for (const auto& m : sensor_metrics) values.push_back(m.at(a.metric));
+      for (std::size_t s = 0; s < runs.size(); ++s) {
+        if (a.window.kind != eval::Window::Kind::kWhole) {
+          const auto window = WindowIntervals(a.window, scenario, world, runs[s].truth);
+          values.push_back(LidarMetrics(runs[s].lidar_scans, window).at(a.metric));
+        } else {
+          values.push_back(sensor_metrics[s].at(a.metric));
+        }
+      }
       const auto o = eval::EvaluateAssertion(a, "", values, nullptr);
       report.assertions.push_back({o.expression, a.metric, "", o.comparison, o.value, o.bound, o.passed, o.message});
       continue;
@@ -487,6 +653,15 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
         const fs::path dir = SeedDir(out, report.seeds, s) / "sensors";
         fs::create_directories(dir);
         reports::WriteImuCsv(dir / (scenario.sensors.imu.name + ".csv"), runs[s].imu);
+        const fs::path staged = out / kStagingDir / std::to_string(runs[s].seed);
+        for (const auto& lidar : scenario.sensors.lidars) {
+          std::error_code ec;
+          if (fs::is_directory(staged / lidar.name, ec)) {
+            fs::rename(staged / lidar.name, dir / lidar.name);
+          } else {
+            fs::create_directories(dir / lidar.name);  // a run too short for one scan
+          }
+        }
         reports::WriteTextFile(dir / "context.json", ContextJson(runs[s].context).dump(2) + "\n");
       }
     }
@@ -542,17 +717,14 @@ void WithProgress(bool enabled, const std::string& label, std::int64_t total,
 
 }  // namespace
 
-std::vector<DegradationTypeSpec> DegradationTypes() {
-  return {{"imu_noise_scale",
-           "vibration: the IMU's white-noise densities multiplied by `factor` while active",
-           {{"factor", std::nullopt, 0.0, 100.0, "", "multiplier of the white-noise densities"}}}};
-}
-
 std::vector<std::string> SensorMetricNames() {
   return {"imu_gyro_noise_density",      "imu_accel_noise_density",
           "imu_gyro_random_walk",        "imu_accel_random_walk",
           "imu_gyro_noise_density_ratio", "imu_accel_noise_density_ratio",
-          "imu_gyro_random_walk_ratio",  "imu_accel_random_walk_ratio"};
+          "imu_gyro_random_walk_ratio",  "imu_accel_random_walk_ratio",
+          "lidar_hard_return_fraction",  "lidar_medium_return_fraction",
+          "lidar_cover_return_fraction", "lidar_mean_intensity",
+          "lidar_points_per_scan"};
 }
 
 Catalog BuildCatalog() {
@@ -572,6 +744,9 @@ Catalog BuildCatalog() {
   for (const auto& preset : sensors::ImuPresetNames()) {
     catalog.imu_presets[preset] = *sensors::FindImuPreset(preset);
   }
+  for (const auto& preset : sensors::LidarPresetNames()) {
+    catalog.lidar_presets[preset] = sensors::LidarPreset(preset);
+  }
   catalog.estimator_types = estimator::EstimatorTypes();
   catalog.degradation_types = DegradationTypes();
   catalog.metrics = eval::MetricNames();
@@ -586,9 +761,12 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
     const eval::Assertion& a = scenario.expect[i];
     if (!IsSensorMetric(a.metric)) continue;
     const std::string path = "expect[" + std::to_string(i) + "]";
-    if (a.window.kind != eval::Window::Kind::kWhole) {
+    if (a.window.kind != eval::Window::Kind::kWhole && a.metric.rfind("imu_", 0) == 0) {
       throw InputError(a.where, path + ".window", eval::DescribeWindow(a.window),
                        "sensor metric " + a.metric + " is computed over the whole run only");
+    }
+    if (a.metric.rfind("lidar_", 0) == 0 && scenario.sensors.lidars.empty()) {
+      throw InputError(a.where, path + ".metric", a.metric, "the scenario has no LiDAR (sensors.lidar)");
     }
     if (!a.estimator.empty() || !a.max_ratio_to.empty()) {
       throw InputError(a.where, path + ".estimator", a.estimator + a.max_ratio_to,
@@ -598,6 +776,21 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
   const auto wall_start = std::chrono::steady_clock::now();
   std::vector<SeedRun> runs(static_cast<std::size_t>(scenario.seeds));
   std::atomic<std::int64_t> done{0};
+  // Recorded scans are written while the run goes (they do not fit in
+  // memory) into a staging folder, moved into place with the other outputs,
+  // and removed when the run fails.
+  const fs::path staging = options.record && !options.out_dir.empty() && !scenario.sensors.lidars.empty()
+                               ? fs::path(options.out_dir) / kStagingDir
+                               : fs::path();
+  std::error_code ec;
+  if (!staging.empty()) fs::remove_all(staging, ec);
+  struct StagingGuard {
+    fs::path path;
+    ~StagingGuard() {
+      std::error_code ignored;
+      if (!path.empty()) fs::remove_all(path, ignored);
+    }
+  } guard{staging};
   const auto steps_per_seed = static_cast<std::int64_t>(std::llround(scenario.duration_s * scenario.physics_rate_hz));
   WithProgress(options.progress, scenario.name, steps_per_seed * scenario.seeds, done, [&] {
     // Seeds are independent: each has its own model, data and random streams,
@@ -611,7 +804,9 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
       pool.emplace_back([&] {
         for (int i = next++; i < scenario.seeds; i = next++) {
           try {
-            runs[static_cast<std::size_t>(i)] = RunSeed(scenario, scenario.seed + static_cast<std::uint64_t>(i), &done);
+            const std::uint64_t seed = scenario.seed + static_cast<std::uint64_t>(i);
+            runs[static_cast<std::size_t>(i)] =
+                RunSeed(scenario, seed, &done, staging.empty() ? fs::path() : staging / std::to_string(seed));
           } catch (const std::exception& e) {
             std::lock_guard<std::mutex> lock(error_mutex);
             if (first_error.empty()) {
@@ -712,8 +907,54 @@ reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
       run.truth.push_back(truth);
     }
     if (run.truth.empty()) throw InputError((seed_dir / "groundtruth.tum").string() + ": no poses");
+    // Recorded scans, each read when it is due, in arrival order as live.
+    struct RecordedScan {
+      Timestamp arrival;
+      Timestamp t_start;
+      std::size_t lidar;
+      fs::path file;
+    };
+    std::vector<RecordedScan> recorded;
+    for (std::size_t l = 0; l < scenario.sensors.lidars.size(); ++l) {
+      const sensors::LidarConfig& lidar = scenario.sensors.lidars[l];
+      const fs::path lidar_dir = seed_dir / "sensors" / lidar.name;
+      if (!fs::is_directory(lidar_dir)) {
+        throw InputError(run_dir + ": no recorded scans of " + lidar.name + " (" + lidar_dir.string() + ")");
+      }
+      const Timestamp period = PeriodFromRate(lidar.rate_hz);
+      for (const auto& entry : fs::directory_iterator(lidar_dir)) {
+        if (entry.path().extension() != ".pcd") continue;
+        const std::string stem = entry.path().stem().string();
+        Timestamp t = 0;
+        const auto [end, parse] = std::from_chars(stem.data(), stem.data() + stem.size(), t);
+        if (parse != std::errc() || end != stem.data() + stem.size()) {
+          throw InputError(entry.path().string() + ": the file name must be the scan's start time in ns");
+        }
+        recorded.push_back({t + period, t, l, entry.path()});
+      }
+    }
+    std::sort(recorded.begin(), recorded.end(), [](const RecordedScan& a, const RecordedScan& b) {
+      return a.arrival != b.arrival ? a.arrival < b.arrival : a.lidar < b.lidar;
+    });
     EstimatorBank bank(scenario.estimators, run.context, run.imu.size());
-    for (const ImuSample& sample : run.imu) bank.AddImu(sample);
+    std::size_t next_scan = 0;
+    // Scans arriving after the last IMU sample count in the metrics but
+    // reach no estimator, as live.
+    const auto feed_scans_before = [&](Timestamp t, bool deliver) {
+      for (; next_scan < recorded.size() && recorded[next_scan].arrival < t; ++next_scan) {
+        const RecordedScan& r = recorded[next_scan];
+        reports::PcdScan pcd = reports::ReadPcd(r.file);
+        pcd.scan.t_start = r.t_start;
+        pcd.scan.sensor = scenario.sensors.lidars[r.lidar].name;
+        run.lidar_scans.push_back({r.lidar, r.t_start, StatsOf(pcd, scenario.sensors.lidars[r.lidar])});
+        if (deliver) bank.AddLidar(pcd.scan);
+      }
+    };
+    for (const ImuSample& sample : run.imu) {
+      feed_scans_before(sample.t, true);
+      bank.AddImu(sample);
+    }
+    feed_scans_before(std::numeric_limits<Timestamp>::max(), false);
     run.estimates = bank.TakeTrajectories();
     runs.push_back(std::move(run));
   }

@@ -871,16 +871,139 @@ sensors::ImuConfig ReadImu(const Value& v, const std::string& path, double physi
   return imu;
 }
 
+// The numeric fields of a LiDAR a scenario may set after its preset.
+struct LidarNumberField {
+  const char* key;
+  double sensors::LidarConfig::*member;
+  Range range;
+};
+
+const LidarNumberField kLidarNumberFields[] = {
+    {"beam_fire_interval_s", &sensors::LidarConfig::beam_fire_interval_s, {0.0, kInf, false, false}},
+    {"rosette_points_per_s", &sensors::LidarConfig::rosette_points_per_s, {0.0, kInf, true, false}},
+    {"rosette_fov_deg", &sensors::LidarConfig::rosette_fov_deg, {0.0, 180.0, true, true}},
+    {"min_range_m", &sensors::LidarConfig::min_range_m, {0.0, kInf, false, false}},
+    {"max_range_m", &sensors::LidarConfig::max_range_m, {0.0, kInf, true, false}},
+    {"range_noise_m", &sensors::LidarConfig::range_noise_m, {0.0, kInf, false, false}},
+    {"intensity_scale", &sensors::LidarConfig::intensity_scale, {0.0, kInf, true, false}},
+    {"detection_threshold", &sensors::LidarConfig::detection_threshold, {0.0, kInf, true, false}},
+    {"receiver_noise", &sensors::LidarConfig::receiver_noise, {0.0, kInf, false, false}},
+    {"medium_range_jitter_m", &sensors::LidarConfig::medium_range_jitter_m, {0.0, kInf, false, false}},
+    {"dropout_probability", &sensors::LidarConfig::dropout_probability, {0.0, 1.0, false, false}},
+    {"default_reflectivity", &sensors::LidarConfig::default_reflectivity, {0.0, 1.0, false, false}},
+};
+
+const std::pair<const char*, sensors::ReturnMode> kReturnModes[] = {
+    {"strongest", sensors::ReturnMode::kStrongest},
+    {"last", sensors::ReturnMode::kLast},
+    {"dual", sensors::ReturnMode::kDual},
+};
+
+std::string ReturnModeName(sensors::ReturnMode mode) {
+  for (const auto& [name, value] : kReturnModes) {
+    if (value == mode) return name;
+  }
+  return "strongest";
+}
+
+// A LiDAR: its preset, then the fields written over it.
+sensors::LidarConfig ReadLidar(const Value& v, const std::string& path, const std::string& default_name,
+                               double physics_rate_hz, const Catalog& catalog) {
+  const MapView m(v, path, "must be a map of LiDAR fields, or a list of them");
+  std::vector<std::string> keys = {"name", "preset", "mount", "rate_hz", "elevations_deg", "columns",
+                                   "return_mode", "reflectivity"};
+  for (const LidarNumberField& field : kLidarNumberFields) keys.push_back(field.key);
+  m.AllowOnly(keys);
+
+  const Value default_preset = DefaultValue("os1_64", v);
+  const Value& preset = m.Find("preset") ? *m.Find("preset") : default_preset;
+  const std::string preset_name = ReadString(preset, m.PathOf("preset"));
+  const auto found = catalog.lidar_presets.find(preset_name);
+  if (found == catalog.lidar_presets.end()) {
+    std::vector<std::string> names;
+    for (const auto& [known, config] : catalog.lidar_presets) names.push_back(known);
+    Fail(preset, m.PathOf("preset"), "unknown LiDAR preset; valid: " + Join(names));
+  }
+  sensors::LidarConfig lidar = found->second;
+  lidar.name = default_name;
+  if (const Value* name = m.Find("name")) lidar.name = ReadName(*name, m.PathOf("name"), false);
+  lidar.mount = m.String("mount", "lidar0");
+  if (lidar.mount.empty()) Fail(*m.Find("mount"), m.PathOf("mount"), "must not be empty");
+
+  const Value default_rate = DefaultValue(FormatNumber(lidar.rate_hz), v);
+  const Value& rate = m.Find("rate_hz") ? *m.Find("rate_hz") : default_rate;
+  lidar.rate_hz = ReadNumber(rate, m.PathOf("rate_hz"), Above(0.0));
+  // Scans start on physics steps, so the scan period must be whole steps.
+  const double steps_per_scan = physics_rate_hz / lidar.rate_hz;
+  if (std::round(steps_per_scan) < 1.0 ||
+      std::abs(steps_per_scan - std::round(steps_per_scan)) > 1e-9 * steps_per_scan) {
+    Fail(rate, m.PathOf("rate_hz"),
+         "must divide physics_rate_hz (" + FormatNumber(physics_rate_hz) + ") exactly");
+  }
+  if (const Value* elevations = m.Find("elevations_deg")) {
+    RequireList(*elevations, m.PathOf("elevations_deg"), "must be a list of beam elevations in degrees");
+    lidar.elevations_deg.clear();
+    for (std::size_t i = 0; i < elevations->items.size(); ++i) {
+      lidar.elevations_deg.push_back(
+          ReadNumber(elevations->items[i], Index(m.PathOf("elevations_deg"), i), Closed(-90.0, 90.0)));
+    }
+  }
+  lidar.columns = m.Int("columns", Closed(1.0, 65536.0), lidar.columns);
+  if (const Value* mode = m.Find("return_mode")) {
+    const std::string text = ReadString(*mode, m.PathOf("return_mode"));
+    const auto known = std::find_if(std::begin(kReturnModes), std::end(kReturnModes),
+                                    [&](const auto& entry) { return text == entry.first; });
+    if (known == std::end(kReturnModes)) {
+      Fail(*mode, m.PathOf("return_mode"), "unknown return mode; valid: strongest, last, dual");
+    }
+    lidar.return_mode = known->second;
+  }
+  if (const Value* table = m.Find("reflectivity")) {
+    const MapView r(*table, m.PathOf("reflectivity"), "must be a map of material kind to reflectivity");
+    for (const Member& member : table->members) {
+      lidar.reflectivity[member.key] = ReadNumber(member.value, r.PathOf(member.key), Closed(0.0, 1.0));
+    }
+  }
+  for (const LidarNumberField& field : kLidarNumberFields) {
+    if (const Value* value = m.Find(field.key)) {
+      lidar.*field.member = ReadNumber(*value, m.PathOf(field.key), field.range);
+    }
+  }
+  lidar.Validate(v.where, path);
+  return lidar;
+}
+
 SensorsSpec ReadSensors(const Value* v, const Value& root, double physics_rate_hz,
                         const Catalog& catalog) {
   Value empty;
   empty.type = Value::Type::kMap;
   empty.where = v ? v->where : root.where;
   const MapView m(v ? *v : empty, "sensors");
-  m.AllowOnly({"imu"});
+  m.AllowOnly({"imu", "lidar"});
   SensorsSpec sensors;
   const Value* imu = m.Find("imu");
   sensors.imu = ReadImu(imu ? *imu : empty, m.PathOf("imu"), physics_rate_hz, catalog);
+  if (const Value* lidar = m.Find("lidar")) {
+    // One LiDAR as a map, several as a list of maps.
+    std::map<std::string, SourceLocation> names;
+    const auto add = [&](const Value& item, const std::string& path, const std::string& default_name) {
+      sensors::LidarConfig config = ReadLidar(item, path, default_name, physics_rate_hz, catalog);
+      const auto [first, inserted] = names.emplace(config.name, item.where);
+      if (!inserted || config.name == sensors.imu.name) {
+        Fail(item, path + ".name",
+             "duplicate sensor name " + config.name +
+                 (inserted ? " (the IMU's)" : "; first given at " + Describe(first->second)));
+      }
+      sensors.lidars.push_back(std::move(config));
+    };
+    if (lidar->type == Value::Type::kList) {
+      for (std::size_t i = 0; i < lidar->items.size(); ++i) {
+        add(lidar->items[i], Index(m.PathOf("lidar"), i), "lidar" + std::to_string(i));
+      }
+    } else {
+      add(*lidar, m.PathOf("lidar"), "lidar0");
+    }
+  }
   return sensors;
 }
 
@@ -1016,16 +1139,56 @@ std::vector<DegradationEvent> ReadDegradations(const Value* v, double duration_s
     if (event.to_s > duration_s) {
       Fail(to, m.PathOf("to_s"), "must be <= duration_s (" + FormatNumber(duration_s) + ")");
     }
+    std::vector<std::string> given_of_group;
     for (const DegradationParamSpec& param : spec->params) {
-      if (const Value* value = m.Find(param.name)) {
-        event.params[param.name] =
-            ReadNumber(*value, m.PathOf(param.name), Closed(param.min, param.max));
-      } else if (param.default_value) {
-        event.params[param.name] = *param.default_value;
-      } else {
-        throw InputError(item.where, m.PathOf(param.name), "",
-                         "is required by degradation type " + event.type);
+      const Value* value = m.Find(param.name);
+      const bool in_group = Contains(spec->one_of, param.name);
+      if (value != nullptr && in_group) given_of_group.push_back(param.name);
+      switch (param.kind) {
+        case DegradationParamSpec::Kind::kVector3: {
+          Eigen::Vector3d x = param.default_vector;
+          if (value != nullptr) {
+            x = ReadVector3(*value, m.PathOf(param.name));
+            for (int a = 0; a < 3; ++a) {
+              if (x[a] < param.min || x[a] > param.max) {
+                Fail(*value, m.PathOf(param.name),
+                     "components must be in [" + FormatNumber(param.min) + ", " + FormatNumber(param.max) + "]");
+              }
+            }
+          }
+          event.vectors[param.name] = x;
+          break;
+        }
+        case DegradationParamSpec::Kind::kChoice: {
+          std::string choice = param.choices.front();
+          if (value != nullptr) {
+            choice = ReadString(*value, m.PathOf(param.name));
+            if (!Contains(param.choices, choice)) {
+              Fail(*value, m.PathOf(param.name), "unknown choice; valid: " + Join(param.choices, false));
+            }
+          }
+          event.choices[param.name] = choice;
+          break;
+        }
+        case DegradationParamSpec::Kind::kNumber:
+          if (value != nullptr) {
+            event.params[param.name] = ReadNumber(*value, m.PathOf(param.name), Closed(param.min, param.max));
+          } else if (param.default_value) {
+            event.params[param.name] = *param.default_value;
+          } else if (!in_group) {
+            throw InputError(item.where, m.PathOf(param.name), "",
+                             "is required by degradation type " + event.type);
+          }
+          break;
       }
+    }
+    if (!spec->one_of.empty() && given_of_group.size() != 1) {
+      throw InputError(item.where, m.path(), Join(given_of_group, false),
+                       "give exactly one of " + Join(spec->one_of, false));
+    }
+    if (spec->check) {
+      const std::string broken = spec->check(event);
+      if (!broken.empty()) throw InputError(item.where, m.path(), "", broken);
     }
     event.where = item.where;
     events.push_back(std::move(event));
@@ -1309,6 +1472,24 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                         {"rate_hz", s.sensors.imu.rate_hz}};
   for (const NoiseField& field : kNoiseFields) imu[field.key] = s.sensors.imu.noise.*field.member;
   j["sensors"] = {{"imu", imu}};
+  if (!s.sensors.lidars.empty()) {
+    nlohmann::json lidars = nlohmann::json::array();
+    for (const sensors::LidarConfig& l : s.sensors.lidars) {
+      nlohmann::json lidar = {{"name", l.name},
+                              {"preset", l.preset},
+                              {"mount", l.mount},
+                              {"rate_hz", l.rate_hz},
+                              {"return_mode", ReturnModeName(l.return_mode)},
+                              {"reflectivity", l.reflectivity}};
+      if (l.pattern == sensors::ScanPattern::kSpinning) {
+        lidar["elevations_deg"] = l.elevations_deg;
+        lidar["columns"] = l.columns;
+      }
+      for (const LidarNumberField& field : kLidarNumberFields) lidar[field.key] = l.*field.member;
+      lidars.push_back(lidar);
+    }
+    j["sensors"]["lidar"] = lidars;
+  }
 
   j["estimators"] = nlohmann::json::array();
   for (const EstimatorSpec& e : s.estimators) {
@@ -1325,6 +1506,8 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
     nlohmann::json event = {
         {"type", d.type}, {"name", d.name}, {"from_s", d.from_s}, {"to_s", d.to_s}};
     for (const auto& [name, value] : d.params) event[name] = value;
+    for (const auto& [name, value] : d.vectors) event[name] = VectorJson(value);
+    for (const auto& [name, value] : d.choices) event[name] = value;
     j["degradations"].push_back(event);
   }
 

@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
-#include <mutex>
 #include <sstream>
 
 #include <mujoco/mujoco.h>
@@ -14,6 +12,7 @@
 #include "drivers.h"
 #include "gauntlet/core/error.h"
 #include "gauntlet/core/log.h"
+#include "gauntlet/sim/mjcf_model.h"
 #include "gauntlet/sim/world_info.h"
 
 namespace gauntlet::sim {
@@ -133,52 +132,9 @@ void CheckSections(const std::string& xml, const std::string& file,
   }
 }
 
-// MuJoCo draws builtin texture marks with the process-wide rand(): loads are
-// serialised so that seeding it gives every load the same textures.
-std::mutex& LoadMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-
-// Loads MJCF text through MuJoCo's virtual file system (nothing is written
-// to disk). Throws RunError with MuJoCo's message when it is rejected or
-// loads with a warning.
-mjModel* LoadModel(const std::string& xml, const SimulationConfig& config) {
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  const std::string vfs_name = "gauntlet_model.xml";
-  if (mj_makeEmptyFileVFS(&vfs, vfs_name.c_str(), static_cast<int>(xml.size())) != 0) {
-    mj_deleteVFS(&vfs);
-    throw RunError("cannot allocate the model in MuJoCo's virtual file system");
-  }
-  const int file_index = mj_findFileVFS(&vfs, vfs_name.c_str());
-  std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs.filedata[file_index]));
-  std::array<char, 1000> error{};
-  mjModel* model = nullptr;
-  {
-    // Seeded under the lock: every load of a world gets the same textures,
-    // whatever was loaded before and on whichever thread.
-    std::lock_guard<std::mutex> lock(LoadMutex());
-    std::srand(0);
-    model = mj_loadXML(vfs_name.c_str(), &vfs, error.data(), static_cast<int>(error.size()));
-  }
-  mj_deleteVFS(&vfs);
-  if (model == nullptr) {
-    throw RunError("MuJoCo rejected the model of world '" + config.world + "' with platform '" +
-                   config.platform + "': " + error.data());
-  }
-  if (error[0] != '\0') {
-    mj_deleteModel(model);
-    throw RunError(std::string("MuJoCo warning while loading: ") + error.data());
-  }
-  return model;
+// "world 'office' with platform 'ugv'", for load errors.
+std::string WorldText(const SimulationConfig& config) {
+  return "world '" + config.world + "' with platform '" + config.platform + "'";
 }
 
 std::string Num(double x) {
@@ -201,8 +157,8 @@ constexpr double kReachM = 5.0;
 struct Simulation::Impl {
   SimulationConfig config;
   std::string mjcf;
-  std::unique_ptr<mjModel, ModelDeleter> model;
-  std::unique_ptr<mjData, DataDeleter> data;
+  MjModelPtr model;
+  MjDataPtr data;
   std::unique_ptr<Path> path;
   std::unique_ptr<Driver> driver;
   int base = -1;
@@ -271,8 +227,8 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   // the full model (mjcf()).
   std::string physics_xml = s.mjcf;
   {
-    std::unique_ptr<mjModel, ModelDeleter> full(LoadModel(s.mjcf, config));
-    std::unique_ptr<mjData, DataDeleter> full_data(mj_makeData(full.get()));
+    const MjModelPtr full = LoadMjcf(s.mjcf, WorldText(config));
+    const MjDataPtr full_data = MakeData(full.get());
     mj_kinematics(full.get(), full_data.get());
     const double height = PlatformNominalHeight(config.platform);
     std::vector<Eigen::Vector3d> polyline;
@@ -290,9 +246,8 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
     log::Debug("physics model of world '" + config.world + "': " + std::to_string(far.size()) + " of " +
                std::to_string(full->ngeom) + " geoms out of the platform's reach left out");
   }
-  mjModel* model = LoadModel(physics_xml, config);
-  s.model.reset(model);
-  s.data.reset(mj_makeData(model));
+  s.model = LoadMjcf(physics_xml, WorldText(config));
+  s.data = MakeData(s.model.get());
   mjModel* m = s.model.get();
   mjData* d = s.data.get();
 
@@ -430,6 +385,18 @@ Pose Simulation::MountInBody(const std::string& site) const {
 }
 
 Pose Simulation::X_BI() const { return MountInBody("imu"); }
+
+int Simulation::FindBody(const std::string& name) const {
+  return mj_name2id(impl_->model.get(), mjOBJ_BODY, name.c_str());
+}
+
+Pose Simulation::BodyPose(int id) const {
+  const mjData* d = impl_->data.get();
+  if (id < 0 || id >= impl_->model->nbody) throw RunError("BodyPose: no body " + std::to_string(id));
+  const mjtNum* q = d->xquat + 4 * id;
+  return MakePose(Eigen::Quaterniond(q[0], q[1], q[2], q[3]),
+                  Eigen::Vector3d(d->xpos[3 * id], d->xpos[3 * id + 1], d->xpos[3 * id + 2]));
+}
 
 const std::string& Simulation::mjcf() const { return impl_->mjcf; }
 

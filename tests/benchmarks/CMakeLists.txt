@@ -9,6 +9,7 @@
 #   build/bin/bench_imu
 #   build/bin/bench_metrics
 #   build/bin/bench_dead_reckoning
+#   build/bin/bench_lidar_raw --benchmark_filter=office
 # Useful flags: --benchmark_filter=<regex> (e.g. 'quadrotor'),
 # --benchmark_format=json, --benchmark_out=<file>. `make bench` builds
 # everything and runs bench_sim_imu.
@@ -17,6 +18,8 @@
 #   bench_imu             ImuModel::Measure per sample
 #   bench_metrics         eval::ComputeMetrics and eval::AllanDeviation
 #   bench_dead_reckoning  ImuDeadReckoning::AddImu + Estimate per sample
+#   bench_lidar           the LiDAR model: OS1-64 scans in office and tunnel, clear and smoky, 1 and 2 threads
+#   bench_lidar_raw       Embree RayScene of a 64 x 1024 scan vs raw rtcIntersect16 and mj_ray
 
 if(NOT GAUNTLET_BUILD_BENCHMARKS)
   return()
@@ -46,4 +49,15 @@ endif()
 if(TARGET gauntlet_estimator)
   gauntlet_benchmark(bench_dead_reckoning SOURCES imu_dead_reckoning_benchmark.cpp
                      LIBS gauntlet_estimator)
+endif()
+if(TARGET gauntlet_sensors_lidar)
+  # Embree and TBB are found in sensors/ (directory-scoped imported targets).
+  find_package(embree 3.13 CONFIG REQUIRED)
+  find_package(TBB CONFIG REQUIRED)
+  gauntlet_benchmark(bench_lidar_raw SOURCES lidar_ray_scene_benchmark.cpp
+                     LIBS gauntlet_sensors_lidar gauntlet_sim mujoco::mujoco embree TBB::tbb)
+  target_include_directories(bench_lidar_raw PRIVATE ${CMAKE_SOURCE_DIR}/sensors/lidar/src)
+endif()
+if(TARGET gauntlet_sensors_lidar)
+  gauntlet_benchmark(bench_lidar SOURCES lidar_benchmark.cpp LIBS gauntlet_sensors_lidar gauntlet_sim)
 endif()

@@ -191,5 +191,18 @@ TEST(FramesTest, GravityPointsDown) {
   EXPECT_EQ(GravityW(), Eigen::Vector3d(0.0, 0.0, -9.80665));
 }
 
+// Half way between two poses: the mid translation, and the rotation by half
+// the relative angle about the same axis (closed form of the geodesic).
+TEST(FramesTest, InterpolateFollowsTheGeodesic) {
+  const Pose a = MakePose(Eigen::Matrix3d(RotZ(0.2)), Eigen::Vector3d(1.0, 2.0, 3.0));
+  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
+  const Pose b = MakePose(Eigen::Matrix3d(RotZ(0.2) * ExpSO3(1.2 * axis)), Eigen::Vector3d(3.0, 0.0, 4.0));
+  const Pose mid = Interpolate(a, b, 0.5);
+  EXPECT_TRUE(mid.translation().isApprox(Eigen::Vector3d(2.0, 1.0, 3.5), 1e-12));
+  EXPECT_TRUE(mid.linear().isApprox(RotZ(0.2) * ExpSO3(0.6 * axis), 1e-12));
+  EXPECT_TRUE(Interpolate(a, b, 0.0).matrix().isApprox(a.matrix(), 1e-12));
+  EXPECT_TRUE(Interpolate(a, b, 1.0).matrix().isApprox(b.matrix(), 1e-12));
+}
+
 }  // namespace
 }  // namespace gauntlet

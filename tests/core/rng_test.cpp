@@ -152,3 +152,50 @@ TEST(RngTest, HashNameIsFnv1a) {
 
 }  // namespace
 }  // namespace gauntlet
+
+// ------------------------------------------------------------ counter-based
+
+namespace gauntlet {
+namespace {
+
+// Value i depends on (key, i) only: any evaluation order gives the same values.
+TEST(CounterRandomTest, ValueDependsOnlyOnKeyAndIndex) {
+  const CounterRandom a(7, "lidar0", "range"), b(7, "lidar0", "range");
+  EXPECT_EQ(a.U64(123456), b.U64(123456));
+  const double forward = a.Normal(99);
+  for (std::uint64_t i = 0; i < 99; ++i) (void)a.Normal(i);
+  EXPECT_EQ(a.Normal(99), forward);
+  EXPECT_NE(CounterRandom(7, "lidar1", "range").U64(5), a.U64(5));
+  EXPECT_NE(CounterRandom(8, "lidar0", "range").U64(5), a.U64(5));
+  EXPECT_NE(CounterRandom(7, "lidar0", "detect").U64(5), a.U64(5));
+  EXPECT_EQ(a.NormalPair(42).first, a.Normal(42));
+}
+
+// N(0, 1) over consecutive indices: mean 0 ± 4/√N, variance 1 ± 4√(2/N),
+// lag-1 correlation ~N(0, 1/N); uniforms in [0, 1) with mean ½ ± 4√(1/12/N).
+TEST(CounterRandomTest, MomentsOverConsecutiveIndices) {
+  const CounterRandom r(3, "lidar0", "range");
+  std::vector<double> x(kN);
+  double sum = 0.0, usum = 0.0;
+  for (int i = 0; i < kN; ++i) {
+    // Both halves of the pairs, interleaved: lag-1 checks their independence.
+    const CounterRandom::Pair pair = r.NormalPair(static_cast<std::uint64_t>(i / 2));
+    x[i] = i % 2 == 0 ? pair.first : pair.second;
+    sum += x[i];
+    const double u = r.Uniform(static_cast<std::uint64_t>(i));
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    usum += u;
+  }
+  const double mean = sum / kN;
+  double ss = 0.0;
+  for (const double v : x) ss += (v - mean) * (v - mean);
+  EXPECT_NEAR(mean, 0.0, 4.0 / std::sqrt(kN));
+  EXPECT_NEAR(ss / (kN - 1), 1.0, 4.0 * std::sqrt(2.0 / kN));
+  EXPECT_NEAR(usum / kN, 0.5, 4.0 * std::sqrt(1.0 / 12.0 / kN));
+  const std::vector<double> head(x.begin(), x.end() - 1), tail(x.begin() + 1, x.end());
+  EXPECT_LT(std::abs(Correlation(head, tail)), 4.0 / std::sqrt(kN));
+}
+
+}  // namespace
+}  // namespace gauntlet

@@ -5,12 +5,14 @@ gauntlet_test(scenario_loader_test
     scenario_loader_test.cpp
     ${CMAKE_SOURCE_DIR}/harness/src/scenario_loader.cpp
     ${CMAKE_SOURCE_DIR}/harness/src/scenario_route.cpp
+    ${CMAKE_SOURCE_DIR}/sensors/lidar/src/lidar_config.cpp
   LIBS gauntlet_core yaml-cpp nlohmann_json::nlohmann_json)
 target_include_directories(scenario_loader_test PRIVATE
   ${CMAKE_SOURCE_DIR}/harness/include
   ${CMAKE_SOURCE_DIR}/estimator/include
   ${CMAKE_SOURCE_DIR}/eval/include
   ${CMAKE_SOURCE_DIR}/sensors/imu/include
+  ${CMAKE_SOURCE_DIR}/sensors/lidar/include
   ${CMAKE_SOURCE_DIR}/core/include)
 
 # The run loop and replay against the real catalog (assets/worlds, platforms,
@@ -19,4 +21,9 @@ if(TARGET gauntlet_harness)
   gauntlet_test(harness_runner_test
     SOURCES runner_test.cpp
     LIBS gauntlet_harness nlohmann_json::nlohmann_json)
+  # The LiDAR's scenario fields and the degradation types, against the
+  # real catalog (presets, checks).
+  gauntlet_test(harness_scenario_lidar_test
+    SOURCES scenario_lidar_test.cpp
+    LIBS gauntlet_harness)
 endif()

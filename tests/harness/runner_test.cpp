@@ -28,6 +28,7 @@
 #include "gauntlet/core/time.h"
 #include "gauntlet/harness/runner.h"
 #include "gauntlet/harness/scenario_loader.h"
+#include "gauntlet/reports/pcd.h"
 #include "gauntlet/sensors/imu_model.h"
 
 namespace gauntlet::harness {
@@ -310,6 +311,78 @@ TEST_F(ReplayRunTest, FolderWithoutSensorsIsInputError) {
     EXPECT_THAT(e.what(), HasSubstr("run with --record"));
   }
   EXPECT_FALSE(fs::exists(live / "replay"));
+}
+
+// ------------------------------------------------------------------ LiDAR
+
+// A 1.2 s drive in the room with one or two LiDARs (a VLP-16 to keep it
+// quick), smoke filling the east half from 0.5 s and a cover over the rear.
+Scenario LidarScenario(bool second_lidar) {
+  std::string yaml = R"(
+gauntlet: 1
+name: runner_lidar_test
+seed: 5
+duration_s: 1.2
+world: calibration_box
+platform: ugv
+route: circle
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar:
+    - {name: lidar0, preset: vlp16, return_mode: dual, dropout_probability: 0.01}
+)";
+  if (second_lidar) yaml += "    - {name: lidar1, preset: os1_64, rate_hz: 20}\n";
+  yaml += R"(degradations:
+  - {type: smoke, name: haze, from_s: 0.5, to_s: 1.2, center_m: [2.5, 0, 1.5], size_m: [5, 6, 3], alpha_per_m: 0.5}
+  - {type: lidar_mask, name: box, from_s: 0.2, to_s: 0.6, az_from_deg: 150, az_to_deg: -150, range_m: 0.8}
+expect:
+  - {metric: lidar_cover_return_fraction, min: 0.05, window: {during: box}}
+  - {metric: lidar_cover_return_fraction, max: 0, window: {from_s: 0.7, to_s: 1.2}}
+  - {metric: lidar_medium_return_fraction, min: 0.001, window: {during: haze}}
+)";
+  return ParseScenario(yaml, "runner_lidar_test.yaml", TheCatalog());
+}
+
+// Recording writes one PCD per complete scan, named by its start time; the
+// scan counts feed the windowed sensor metrics; a replay reads them back and
+// gives the same metrics.
+TEST_F(RunScenarioTest, LidarScansAreRecordedAndReplayed) {
+  const fs::path live = OutDir("live");
+  const reports::RunReport report = RunScenario(LidarScenario(false), TheCatalog(), Options(live));
+  EXPECT_TRUE(report.passed());
+  std::vector<std::string> scans;
+  for (const auto& entry : fs::directory_iterator(live / "sensors" / "lidar0")) {
+    scans.push_back(entry.path().filename().string());
+  }
+  std::sort(scans.begin(), scans.end());
+  // 12 sweeps of 0.1 s end within 1.2 s.
+  ASSERT_EQ(scans.size(), 12u);
+  EXPECT_EQ(scans.front(), "0.pcd");
+  EXPECT_EQ(scans[1], "100000000.pcd");
+  EXPECT_FALSE(fs::exists(live / ".recording"));
+  const reports::PcdScan first = reports::ReadPcd(live / "sensors" / "lidar0" / "0.pcd");
+  EXPECT_GT(first.scan.points.size(), 20000u);  // 28,800 rays, 1 % dropped, none covered yet
+
+  const reports::RunReport replayed = ReplayRun(live.string(), TheCatalog(), {}, Options(live / "replay", 1, false));
+  ASSERT_EQ(replayed.assertions.size(), report.assertions.size());
+  for (std::size_t i = 0; i < report.assertions.size(); ++i) {
+    EXPECT_EQ(replayed.assertions[i].value, report.assertions[i].value) << report.assertions[i].expression;
+  }
+  ASSERT_EQ(report.sensor_metrics.size(), 1u);
+  EXPECT_EQ(replayed.sensor_metrics, report.sensor_metrics);
+}
+
+// A second LiDAR leaves the first one's scans byte-identical.
+TEST_F(RunScenarioTest, SecondLidarLeavesFirstUnchanged) {
+  const fs::path one = OutDir("one"), two = OutDir("two");
+  RunScenario(LidarScenario(false), TheCatalog(), Options(one));
+  RunScenario(LidarScenario(true), TheCatalog(), Options(two));
+  const auto files = FilesUnder(one / "sensors" / "lidar0");
+  ASSERT_EQ(files, FilesUnder(two / "sensors" / "lidar0"));
+  for (const auto& file : files) {
+    EXPECT_EQ(ReadFile(one / "sensors" / "lidar0" / file), ReadFile(two / "sensors" / "lidar0" / file)) << file;
+  }
+  EXPECT_EQ(FilesUnder(two / "sensors" / "lidar1").size(), 24u);  // 20 Hz
 }
 
 }  // namespace

@@ -214,6 +214,23 @@ void ExpectSameScenario(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(a.degradations[i].from_s, b.degradations[i].from_s);
     EXPECT_EQ(a.degradations[i].to_s, b.degradations[i].to_s);
     EXPECT_EQ(a.degradations[i].params, b.degradations[i].params);
+    EXPECT_EQ(a.degradations[i].vectors, b.degradations[i].vectors);
+    EXPECT_EQ(a.degradations[i].choices, b.degradations[i].choices);
+  }
+  ASSERT_EQ(a.sensors.lidars.size(), b.sensors.lidars.size());
+  for (std::size_t i = 0; i < a.sensors.lidars.size(); ++i) {
+    const sensors::LidarConfig& la = a.sensors.lidars[i];
+    const sensors::LidarConfig& lb = b.sensors.lidars[i];
+    EXPECT_EQ(la.name, lb.name);
+    EXPECT_EQ(la.preset, lb.preset);
+    EXPECT_EQ(la.mount, lb.mount);
+    EXPECT_EQ(la.rate_hz, lb.rate_hz);
+    EXPECT_EQ(la.elevations_deg, lb.elevations_deg);
+    EXPECT_EQ(la.columns, lb.columns);
+    EXPECT_EQ(la.return_mode, lb.return_mode);
+    EXPECT_EQ(la.reflectivity, lb.reflectivity);
+    EXPECT_EQ(la.max_range_m, lb.max_range_m);
+    EXPECT_EQ(la.intensity_scale, lb.intensity_scale);
   }
   ASSERT_EQ(a.expect.size(), b.expect.size());
   for (std::size_t i = 0; i < a.expect.size(); ++i) {

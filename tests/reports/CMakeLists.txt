@@ -8,3 +8,4 @@ gauntlet_test(reports_report_json_test SOURCES report_json_test.cpp LIBS gauntle
 gauntlet_test(reports_junit_test SOURCES junit_test.cpp LIBS gauntlet_reports)
 gauntlet_test(reports_html_report_test SOURCES html_report_test.cpp LIBS gauntlet_reports)
 gauntlet_test(reports_summary_table_test SOURCES summary_table_test.cpp LIBS gauntlet_reports)
+gauntlet_test(reports_pcd_test SOURCES pcd_test.cpp LIBS gauntlet_reports)

@@ -41,6 +41,11 @@ Pose MakePose(const Eigen::Quaterniond& q, const Eigen::Vector3d& p);
 // Rotation about world z by yaw (rad).
 Eigen::Matrix3d RotZ(double yaw_rad);
 
+// The pose a fraction u in [0, 1] of the way from a to b: translation
+// interpolated linearly, rotation along the geodesic (quaternion slerp).
+// Sensors use it for poses between physics steps.
+Pose Interpolate(const Pose& a, const Pose& b, double u);
+
 // Roll-pitch-yaw (ZYX intrinsic) of a rotation, rad.
 Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R);
 

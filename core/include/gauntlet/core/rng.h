@@ -30,6 +30,34 @@ class RandomStream {
   bool has_spare_ = false;
 };
 
+// Counter-based random numbers for data-parallel sensors (one value per ray):
+// value i is a pure function of (key, i), so results do not depend on which
+// thread computes which ray or in what order. The key is derived from (seed,
+// sensor, stream) as for RandomStream; the mix is SplitMix64's finaliser of
+// key + i·φ (Steele et al., 2014), which passes BigCrush for consecutive i.
+class CounterRandom {
+ public:
+  CounterRandom(std::uint64_t seed, std::string_view sensor, std::string_view stream);
+
+  // Uniform 64-bit integer number i.
+  std::uint64_t U64(std::uint64_t i) const;
+  // Uniform double in [0, 1) number i.
+  double Uniform(std::uint64_t i) const;
+  // Standard normal deviate number i (Box-Muller on uniforms 2i and 2i + 1).
+  double Normal(std::uint64_t i) const;
+  // Two independent standard normal deviates from uniforms 2i and 2i + 1:
+  // both halves of the Box-Muller pair (first == Normal(i)), for hot loops
+  // that need two per item at the cost of one.
+  struct Pair {
+    double first;
+    double second;
+  };
+  Pair NormalPair(std::uint64_t i) const;
+
+ private:
+  std::uint64_t key_;
+};
+
 // 64-bit FNV-1a hash of a string, used to key streams by name.
 std::uint64_t HashName(std::string_view text);
 

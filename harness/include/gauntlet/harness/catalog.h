@@ -7,6 +7,7 @@
 // way wherever the catalog is the same.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -14,7 +15,10 @@
 
 #include "gauntlet/estimator/estimator.h"
 #include "gauntlet/harness/scenario.h"
+#include <Eigen/Core>
+
 #include "gauntlet/sensors/imu_model.h"
+#include "gauntlet/sensors/lidar_config.h"
 
 namespace gauntlet::harness {
 
@@ -35,14 +39,21 @@ struct WorldInfo {
   std::map<std::string, RouteInfo> routes;  // route name -> route
 };
 
-// One numeric parameter of a degradation type.
+// One parameter of a degradation type: a number, a 3-vector [x, y, z] or a
+// choice among names.
 struct DegradationParamSpec {
+  enum class Kind { kNumber, kVector3, kChoice };
   std::string name;
-  std::optional<double> default_value;  // nullopt: the scenario must give it
-  double min = 0.0;                     // inclusive bounds, in `unit`
+  // kNumber: the default (nullopt: the scenario must give it, unless the
+  // parameter is in its type's one_of group).
+  std::optional<double> default_value;
+  double min = 0.0;  // inclusive bounds, in `unit` (kNumber; kVector3 per component)
   double max = 0.0;
   std::string unit;  // e.g. "1/m", "deg", "" for a fraction
   std::string description;
+  Kind kind = Kind::kNumber;
+  Eigen::Vector3d default_vector = Eigen::Vector3d::Zero();  // kVector3
+  std::vector<std::string> choices = {};                     // kChoice; the first is the default
 };
 
 // One degradation type (`degradations[i].type`), registered by the module
@@ -51,12 +62,19 @@ struct DegradationTypeSpec {
   std::string type;
   std::string description;
   std::vector<DegradationParamSpec> params;
+  // Numeric parameters of which exactly one must be given (e.g. alpha_per_m
+  // or visibility_m); empty: no such group.
+  std::vector<std::string> one_of = {};
+  // Rules across parameters; returns "" when the event is valid, else the
+  // rule it breaks (the loader adds the file, line and path).
+  std::function<std::string(const DegradationEvent&)> check = nullptr;
 };
 
 struct Catalog {
   std::map<std::string, WorldInfo> worlds;                     // world name -> world
   std::vector<std::string> platforms;                          // platform names
   std::map<std::string, sensors::ImuNoiseParams> imu_presets;  // preset id -> values
+  std::map<std::string, sensors::LidarConfig> lidar_presets;   // preset id -> config
   std::vector<estimator::EstimatorType> estimator_types;
   std::vector<DegradationTypeSpec> degradation_types;
   std::vector<std::string> metrics;  // names valid in `expect`

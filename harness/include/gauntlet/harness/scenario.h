@@ -16,6 +16,7 @@
 #include "gauntlet/estimator/estimator.h"
 #include "gauntlet/eval/assertion.h"
 #include "gauntlet/sensors/imu_model.h"
+#include "gauntlet/sensors/lidar_config.h"
 
 namespace gauntlet::harness {
 
@@ -64,6 +65,7 @@ struct RouteSpec {
 
 struct SensorsSpec {
   sensors::ImuConfig imu;
+  std::vector<sensors::LidarConfig> lidars;  // `sensors.lidar`: none, one (a map) or a list
 };
 
 struct EstimatorSpec {
@@ -81,7 +83,9 @@ struct DegradationEvent {
   std::string name;  // unique; defaults to "<type>_<index>"
   double from_s = 0.0;
   double to_s = 0.0;
-  std::map<std::string, double> params;  // type-specific, validated
+  std::map<std::string, double> params;           // type-specific numbers, validated
+  std::map<std::string, Eigen::Vector3d> vectors;  // type-specific 3-vectors
+  std::map<std::string, std::string> choices;      // type-specific named choices
   SourceLocation where;
 };
 

@@ -60,6 +60,11 @@ class Simulation {
   Pose X_BI() const;
   // A named mount site (e.g. "lidar0", "cam0") in the body frame.
   Pose MountInBody(const std::string& site) const;
+  // Id of a body by name (-1 when there is none), for BodyPose.
+  int FindBody(const std::string& name) const;
+  // Pose in W of body `id` at the start time of the last Step() (at t = 0
+  // before the first). Throws RunError for an invalid id.
+  Pose BodyPose(int id) const;
   // The composed MJCF text of the full world with the platform (what sensors see).
   const std::string& mjcf() const;
   // Geoms of the physics model: the full world's minus the static geoms out

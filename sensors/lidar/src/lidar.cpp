@@ -1,0 +1,452 @@
+#include "gauntlet/sensors/lidar.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <span>
+
+#include <mujoco/mujoco.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "gauntlet/core/error.h"
+#include "gauntlet/core/rng.h"
+#include "gauntlet/sim/mjcf_model.h"
+#include "medium_return.h"
+#include "ray_scene.h"
+
+namespace gauntlet::sensors {
+namespace {
+
+using lidar_internal::MediumReturnModel;
+using lidar_internal::RayHit;
+using lidar_internal::RayQuery;
+using lidar_internal::RayScene;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Rays are processed in fixed blocks (never split by thread count, so the
+// medium's instant and every draw are the same for any number of threads).
+constexpr int kBlockRays = 256;
+// Up to two returns per ray (dual mode).
+constexpr int kMaxReturns = 2;
+// Embree's limit on motion-blur time steps.
+constexpr int kMaxMotionSteps = 129;
+
+// Rosette prism frequencies, Hz: an irrational ratio (the golden ratio)
+// keeps the pattern from repeating.
+constexpr double kRosetteF1Hz = 73.0;
+constexpr double kRosetteF2Hz = kRosetteF1Hz * 0.6180339887498949;
+
+// Reflectivity of a material name: the longest '_'-separated suffix in the
+// table (office_wood_floor -> wood_floor -> floor), else the default.
+double ReflectivityOf(const std::string& material, const LidarConfig& config) {
+  for (std::size_t start = 0; start != std::string::npos;) {
+    const auto found = config.reflectivity.find(material.substr(start));
+    if (found != config.reflectivity.end()) return found->second;
+    const std::size_t underscore = material.find('_', start);
+    start = underscore == std::string::npos ? std::string::npos : underscore + 1;
+  }
+  return config.default_reflectivity;
+}
+
+// Azimuth and elevation of a unit direction in S, degrees.
+void AzEl(const Eigen::Vector3d& d, double* az_deg, double* el_deg) {
+  *az_deg = std::atan2(d.y(), d.x()) * kRadToDeg;
+  *el_deg = std::asin(std::clamp(d.z(), -1.0, 1.0)) * kRadToDeg;
+}
+
+// One ray of the pattern, in the sensor frame.
+struct PatternRay {
+  Eigen::Vector3d d_S;
+  double t_s;       // fire time from the scan start, s
+  std::uint16_t ring;
+  float az_deg, el_deg;
+};
+
+// A candidate return of one ray.
+struct Return {
+  double range_m = 0.0;
+  double intensity = 0.0;  // measured, before quantisation
+  ReturnLabel label = ReturnLabel::kHardTarget;
+};
+
+// What one ray produced: up to two returns, in output order.
+struct RayResult {
+  Return returns[kMaxReturns];
+  int count = 0;
+};
+
+}  // namespace
+
+bool LidarSector::Contains(double az_deg, double el_deg) const {
+  if (el_deg < el_from_deg || el_deg > el_to_deg) return false;
+  if (az_from_deg <= -180.0 && az_to_deg >= 180.0) return true;
+  // Counter-clockwise span from az_from to az_to, wrapping at ±180°.
+  const auto wrap = [](double a) { return a - 360.0 * std::floor(a / 360.0); };  // [0, 360)
+  const double span = wrap(az_to_deg - az_from_deg);
+  return wrap(az_deg - az_from_deg) <= (span == 0.0 ? 360.0 : span);
+}
+
+struct Lidar::Impl {
+  LidarConfig config;
+  Pose X_BS;
+  std::uint64_t seed = 0;
+  Timestamp period = 0;
+  sim::MjModelPtr model;
+  std::unique_ptr<RayScene> scene;
+  std::vector<std::string> moving_names;
+  std::vector<float> geom_reflectivity;  // by MuJoCo geom id
+  std::vector<PatternRay> pattern;       // spinning: fixed; rosette: per scan
+  MediumReturnModel medium_model;
+  // Per (ray, return): one Box-Muller pair, the range noise and the
+  // receiver noise of that return.
+  CounterRandom dropout, return_noise;
+  std::unique_ptr<tbb::task_arena> arena;
+
+  Impl(const LidarConfig& c, std::uint64_t s)
+      : config(c),
+        seed(s),
+        dropout(s, c.name, "dropout"),
+        return_noise(s, c.name, "return_noise") {}
+
+  void BuildSpinningPattern();
+  void BuildRosettePattern(Timestamp t_start);
+  Pose SensorPoseAt(const std::vector<LidarMotionSample>& motion, Timestamp t,
+                    std::size_t* hint) const;
+  void SetMotion(const std::vector<LidarMotionSample>& motion, Timestamp t_start);
+  // The noise pair of return k, (0, 0) when the sensor has no noise.
+  CounterRandom::Pair Noise(std::uint64_t k) const {
+    if (config.range_noise_m == 0.0 && config.receiver_noise == 0.0 && config.medium_range_jitter_m == 0.0) {
+      return {0.0, 0.0};
+    }
+    return return_noise.NormalPair(k);
+  }
+  RayResult Shade(std::int64_t ray_id, const PatternRay& ray, const RayQuery& query,
+                  const RayHit& hit, const MediumState& medium, const LidarOcclusion& occlusion,
+                  std::vector<AlphaSegment>& segments) const;
+};
+
+void Lidar::Impl::BuildSpinningPattern() {
+  const int beams = static_cast<int>(config.elevations_deg.size());
+  const double column_s = 1.0 / (config.rate_hz * config.columns);
+  pattern.resize(static_cast<std::size_t>(beams) * static_cast<std::size_t>(config.columns));
+  std::size_t i = 0;
+  for (int c = 0; c < config.columns; ++c) {
+    // Clockwise seen from above, starting at the rear.
+    const double az = (180.0 - 360.0 * c / config.columns) * kDegToRad;
+    for (int b = 0; b < beams; ++b) {
+      const double el = config.elevations_deg[static_cast<std::size_t>(b)] * kDegToRad;
+      PatternRay& r = pattern[i++];
+      r.d_S = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+      r.t_s = c * column_s + b * config.beam_fire_interval_s;
+      r.ring = static_cast<std::uint16_t>(b);
+      double az_deg = 0.0, el_deg = 0.0;
+      AzEl(r.d_S, &az_deg, &el_deg);
+      r.az_deg = static_cast<float>(az_deg);
+      r.el_deg = static_cast<float>(el_deg);
+    }
+  }
+}
+
+// The rosette of two counter-rotating prisms: the beam's offset from the
+// optical axis is the sum of two unit phasors, p = (e^{iφ1} + e^{-iφ2}) / 2
+// (|p| <= 1), scaled to the half field of view. The phases run on absolute
+// time, so consecutive scans fill different parts of the field.
+void Lidar::Impl::BuildRosettePattern(Timestamp t_start) {
+  const int n = config.RaysPerScan();
+  pattern.resize(static_cast<std::size_t>(n));
+  const double half_fov = 0.5 * config.rosette_fov_deg * kDegToRad;
+  for (int j = 0; j < n; ++j) {
+    const double t_s = j / config.rosette_points_per_s;
+    const double t_abs = ToSeconds(t_start) + t_s;
+    const double phi1 = 2.0 * std::numbers::pi * std::fmod(kRosetteF1Hz * t_abs, 1.0);
+    const double phi2 = 2.0 * std::numbers::pi * std::fmod(kRosetteF2Hz * t_abs, 1.0);
+    const double px = 0.5 * (std::cos(phi1) + std::cos(phi2));
+    const double py = 0.5 * (std::sin(phi1) - std::sin(phi2));
+    const double off_axis = half_fov * std::hypot(px, py);
+    const double around = std::atan2(py, px);
+    PatternRay& r = pattern[static_cast<std::size_t>(j)];
+    r.d_S = {std::cos(off_axis), std::sin(off_axis) * std::cos(around),
+             std::sin(off_axis) * std::sin(around)};
+    r.t_s = t_s;
+    r.ring = 0;
+    double az_deg = 0.0, el_deg = 0.0;
+    AzEl(r.d_S, &az_deg, &el_deg);
+    r.az_deg = static_cast<float>(az_deg);
+    r.el_deg = static_cast<float>(el_deg);
+  }
+}
+
+// The sensor pose at t, interpolated between the physics samples around it.
+// `hint` is the index of the sample interval last used (times only grow
+// within a block).
+Pose Lidar::Impl::SensorPoseAt(const std::vector<LidarMotionSample>& motion, Timestamp t,
+                               std::size_t* hint) const {
+  std::size_t k = std::min(*hint, motion.size() - 1);
+  while (k > 0 && motion[k].t > t) --k;
+  while (k + 1 < motion.size() && motion[k + 1].t <= t) ++k;
+  *hint = k;
+  if (k + 1 >= motion.size() || motion[k].t == t) return motion[k].X_WB * X_BS;
+  const double u = static_cast<double>(t - motion[k].t) / static_cast<double>(motion[k + 1].t - motion[k].t);
+  return Interpolate(motion[k].X_WB, motion[k + 1].X_WB, u) * X_BS;
+}
+
+// The moving bodies' poses at K uniform instants over the scan (Embree's
+// motion blur interpolates between them by each ray's normalised time).
+void Lidar::Impl::SetMotion(const std::vector<LidarMotionSample>& motion, Timestamp t_start) {
+  if (moving_names.empty()) return;
+  const std::size_t samples_in_scan = static_cast<std::size_t>(std::count_if(
+      motion.begin(), motion.end(),
+      [&](const LidarMotionSample& m) { return m.t >= t_start && m.t <= t_start + period; }));
+  const int steps = static_cast<int>(std::clamp<std::size_t>(samples_in_scan, 2, kMaxMotionSteps));
+  std::vector<std::vector<Pose>> poses(static_cast<std::size_t>(steps));
+  std::size_t k = 0;
+  for (int s = 0; s < steps; ++s) {
+    const Timestamp t = t_start + period * s / (steps - 1);
+    while (k + 1 < motion.size() && motion[k + 1].t <= t) ++k;
+    auto& at = poses[static_cast<std::size_t>(s)];
+    at.resize(moving_names.size());
+    for (std::size_t b = 0; b < moving_names.size(); ++b) {
+      if (k + 1 >= motion.size() || motion[k].t == t) {
+        at[b] = motion[k].X_W_moving[b];
+      } else {
+        const double u = static_cast<double>(t - motion[k].t) /
+                         static_cast<double>(motion[k + 1].t - motion[k].t);
+        at[b] = Interpolate(motion[k].X_W_moving[b], motion[k + 1].X_W_moving[b], u);
+      }
+    }
+  }
+  scene->SetMotion(poses);
+}
+
+// The returns of one ray (DESIGN §3): sensor cover, dropout, hard target
+// with two-way transmittance and dirt, the medium's soft return (Hahner et
+// al. 2021), receiver noise against the detection threshold, range noise,
+// and the return mode.
+RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const RayQuery& query,
+                             const RayHit& hit, const MediumState& medium,
+                             const LidarOcclusion& occlusion,
+                             std::vector<AlphaSegment>& segments) const {
+  RayResult out;
+  const auto id = static_cast<std::uint64_t>(ray_id);
+  const double p_drop = 1.0 - (1.0 - config.dropout_probability) * (1.0 - occlusion.dropout_probability);
+  if (p_drop > 0.0 && dropout.Uniform(id) < p_drop) return out;
+
+  // A cover over the aperture ends the ray at the cover (or, nearer than
+  // the minimum range, gives nothing).
+  for (const auto& cover : occlusion.covers) {
+    if (!cover.sector.Contains(ray.az_deg, ray.el_deg)) continue;
+    if (cover.range_m >= config.min_range_m) {
+      const CounterRandom::Pair n = Noise(2 * id);
+      const double i = config.intensity_scale * cover.reflectivity / (cover.range_m * cover.range_m);
+      out.returns[0] = {cover.range_m + config.range_noise_m * n.first, i + config.receiver_noise * n.second,
+                        ReturnLabel::kSensorCover};
+      out.count = 1;
+    }
+    return out;
+  }
+  double window = 1.0;  // two-way transmission of dirt on the window
+  for (const auto& dirt : occlusion.dirt) {
+    if (dirt.sector.Contains(ray.az_deg, ray.el_deg)) window *= dirt.transmission * dirt.transmission;
+  }
+
+  const bool has_target = std::isfinite(hit.distance) && hit.distance <= config.max_range_m;
+  const double target_range = has_target ? hit.distance : config.max_range_m;
+  double transmittance = 1.0;  // two-way, exp(-2 ∫α)
+  lidar_internal::SoftReturn soft;
+  if (!medium.empty()) {
+    const Eigen::Vector3d origin(query.origin[0], query.origin[1], query.origin[2]);
+    const Eigen::Vector3d dir(query.dir[0], query.dir[1], query.dir[2]);
+    medium.Segments(origin, dir, target_range, kLidarWavelengthNm, segments);
+    double tau = 0.0;
+    for (const auto& s : segments) tau += s.alpha * (s.s1 - s.s0);
+    transmittance = std::exp(-2.0 * tau);
+    if (!segments.empty()) soft = medium_model.Evaluate(segments, target_range);
+  }
+
+  // Candidates, measured with receiver noise (P_d = Φ((i - th) / σ)).
+  Return hard_return, soft_return;
+  bool hard_ok = false, soft_ok = false;
+  if (has_target && hit.distance >= config.min_range_m) {
+    const double cos_theta = std::abs(query.dir[0] * hit.normal[0] + query.dir[1] * hit.normal[1] +
+                                      query.dir[2] * hit.normal[2]);
+    const double rho = geom_reflectivity[static_cast<std::size_t>(hit.geom)];
+    const double i = config.intensity_scale * rho * cos_theta / (hit.distance * hit.distance) *
+                     transmittance * window;
+    const CounterRandom::Pair n = Noise(2 * id);
+    hard_return = {hit.distance + config.range_noise_m * n.first, i + config.receiver_noise * n.second,
+                   ReturnLabel::kHardTarget};
+    hard_ok = i > 0.0 && hard_return.intensity >= config.detection_threshold;
+  }
+  if (soft.strength > 0.0 && soft.range_m >= config.min_range_m) {
+    const double i = config.intensity_scale * soft.strength * window;
+    const double sigma = std::hypot(config.range_noise_m, config.medium_range_jitter_m);
+    const CounterRandom::Pair n = Noise(2 * id + 1);
+    soft_return = {soft.range_m + sigma * n.first, i + config.receiver_noise * n.second, ReturnLabel::kMedium};
+    soft_ok = soft_return.intensity >= config.detection_threshold;
+  }
+  if (!hard_ok && !soft_ok) return out;
+  if (hard_ok != soft_ok) {
+    out.returns[0] = hard_ok ? hard_return : soft_return;
+    out.count = 1;
+    return out;
+  }
+  const bool hard_stronger = hard_return.intensity >= soft_return.intensity;
+  switch (config.return_mode) {
+    case ReturnMode::kStrongest:
+      out.returns[0] = hard_stronger ? hard_return : soft_return;
+      out.count = 1;
+      break;
+    case ReturnMode::kLast:  // the hard target lies behind the medium's peak
+      out.returns[0] = hard_return;
+      out.count = 1;
+      break;
+    case ReturnMode::kDual:
+      out.returns[0] = hard_stronger ? hard_return : soft_return;
+      out.returns[1] = hard_stronger ? soft_return : hard_return;
+      out.count = 2;
+      break;
+  }
+  return out;
+}
+
+Lidar::Lidar(const LidarConfig& config, const std::string& mjcf, const std::string& body,
+             const Pose& X_BS, std::uint64_t seed, int threads)
+    : impl_(std::make_unique<Impl>(config, seed)) {
+  config.Validate({}, "lidar " + config.name);
+  Impl& s = *impl_;
+  s.X_BS = X_BS;
+  s.period = static_cast<Timestamp>(std::llround(1e9 / config.rate_hz));
+  s.model = sim::LoadMjcf(mjcf, "the world of LiDAR " + config.name);
+  const mjModel* m = s.model.get();
+  const int body_id = mj_name2id(m, mjOBJ_BODY, body.c_str());
+  if (body_id < 0) throw RunError("LiDAR " + config.name + ": no body '" + body + "' in the model");
+  s.scene = std::make_unique<RayScene>(m, body_id);
+  for (const int b : s.scene->moving_bodies()) s.moving_names.emplace_back(mj_id2name(m, mjOBJ_BODY, b));
+  s.geom_reflectivity.resize(static_cast<std::size_t>(m->ngeom));
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int mat = m->geom_matid[g];
+    const char* name = mat >= 0 ? mj_id2name(m, mjOBJ_MATERIAL, mat) : nullptr;
+    s.geom_reflectivity[static_cast<std::size_t>(g)] = static_cast<float>(
+        name != nullptr ? ReflectivityOf(name, config) : config.default_reflectivity);
+  }
+  if (config.pattern == ScanPattern::kSpinning) s.BuildSpinningPattern();
+  s.arena = threads > 0 ? std::make_unique<tbb::task_arena>(threads) : std::make_unique<tbb::task_arena>();
+}
+
+Lidar::~Lidar() = default;
+
+const LidarConfig& Lidar::config() const { return impl_->config; }
+Timestamp Lidar::period() const { return impl_->period; }
+const std::vector<std::string>& Lidar::moving_bodies() const { return impl_->moving_names; }
+
+LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
+                        const std::vector<LidarMotionSample>& motion, const Medium& medium,
+                        const LidarOcclusion& occlusion) {
+  Impl& s = *impl_;
+  const Timestamp t_end = t_start + s.period;
+  if (motion.empty() || motion.front().t > t_start || motion.back().t < t_end) {
+    throw RunError("LiDAR " + s.config.name + ": the motion samples do not cover the scan at t = " +
+                   std::to_string(ToSeconds(t_start)) + " s");
+  }
+  for (const auto& m : motion) {
+    if (m.X_W_moving.size() != s.moving_names.size()) {
+      throw RunError("LiDAR " + s.config.name + ": motion sample with " +
+                     std::to_string(m.X_W_moving.size()) + " moving-body poses, expected " +
+                     std::to_string(s.moving_names.size()));
+    }
+  }
+  if (s.config.pattern == ScanPattern::kRosette) s.BuildRosettePattern(t_start);
+  s.SetMotion(motion, t_start);
+
+  const int n = static_cast<int>(s.pattern.size());
+  const int blocks = (n + kBlockRays - 1) / kBlockRays;
+  std::vector<RayResult> results(static_cast<std::size_t>(n));
+  const double period_s = ToSeconds(s.period);
+  s.arena->execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& r) {
+      std::vector<RayQuery> queries(kBlockRays);
+      std::vector<RayHit> hits(kBlockRays);
+      std::vector<AlphaSegment> segments;
+      segments.reserve(8);
+      for (int block = r.begin(); block != r.end(); ++block) {
+        const int first = block * kBlockRays;
+        const int count = std::min(kBlockRays, n - first);
+        std::size_t hint = 0;
+        Timestamp last_t = -1;
+        Pose X_WS = Pose::Identity();
+        for (int j = 0; j < count; ++j) {
+          const PatternRay& ray = s.pattern[static_cast<std::size_t>(first + j)];
+          const Timestamp t = t_start + static_cast<Timestamp>(std::llround(ray.t_s * 1e9));
+          if (t != last_t) {
+            X_WS = s.SensorPoseAt(motion, t, &hint);
+            last_t = t;
+          }
+          const Eigen::Vector3d d_W = X_WS.linear() * ray.d_S;
+          RayQuery& q = queries[static_cast<std::size_t>(j)];
+          for (int a = 0; a < 3; ++a) {
+            q.origin[a] = static_cast<float>(X_WS.translation()[a]);
+            q.dir[a] = static_cast<float>(d_W[a]);
+          }
+          q.tnear = 0.0f;
+          q.tfar = static_cast<float>(s.config.max_range_m);
+          q.time = static_cast<float>(std::clamp(ray.t_s / period_s, 0.0, 1.0));
+        }
+        s.scene->Intersect(std::span<const RayQuery>(queries.data(), static_cast<std::size_t>(count)),
+                           std::span<RayHit>(hits.data(), static_cast<std::size_t>(count)));
+        // The medium at the block's middle instant (a block spans < 1 ms).
+        const PatternRay& mid = s.pattern[static_cast<std::size_t>(first + count / 2)];
+        const MediumState state =
+            medium.empty() ? MediumState() : medium.At(t_start + static_cast<Timestamp>(std::llround(mid.t_s * 1e9)));
+        for (int j = 0; j < count; ++j) {
+          const std::int64_t ray_id = index * n + first + j;
+          results[static_cast<std::size_t>(first + j)] =
+              s.Shade(ray_id, s.pattern[static_cast<std::size_t>(first + j)],
+                      queries[static_cast<std::size_t>(j)], hits[static_cast<std::size_t>(j)], state,
+                      occlusion, segments);
+        }
+      }
+    });
+  });
+
+  // Points in fire order, as a driver delivers them.
+  LabeledScan out;
+  out.scan.t_start = t_start;
+  out.scan.sensor = s.config.name;
+  out.scan.points.reserve(static_cast<std::size_t>(n));
+  out.labels.reserve(static_cast<std::size_t>(n));
+  out.stats.rays = n;
+  for (int i = 0; i < n; ++i) {
+    const RayResult& result = results[static_cast<std::size_t>(i)];
+    const PatternRay& ray = s.pattern[static_cast<std::size_t>(i)];
+    bool hard = false, soft = false, cover = false;
+    for (int k = 0; k < result.count; ++k) {
+      const Return& ret = result.returns[k];
+      LidarPoint p;
+      const Eigen::Vector3d xyz = ret.range_m * ray.d_S;
+      p.x = static_cast<float>(xyz.x());
+      p.y = static_cast<float>(xyz.y());
+      p.z = static_cast<float>(xyz.z());
+      p.intensity = static_cast<float>(std::clamp(std::round(ret.intensity), 0.0, 255.0));
+      p.t = static_cast<float>(ray.t_s);
+      p.ring = ray.ring;
+      p.return_index = static_cast<std::uint8_t>(k);
+      out.scan.points.push_back(p);
+      out.labels.push_back(ret.label);
+      out.stats.intensity_sum += p.intensity;
+      hard |= ret.label == ReturnLabel::kHardTarget;
+      soft |= ret.label == ReturnLabel::kMedium;
+      cover |= ret.label == ReturnLabel::kSensorCover;
+    }
+    out.stats.hard_returns += hard;
+    out.stats.medium_returns += soft;
+    out.stats.cover_returns += cover;
+  }
+  out.stats.points = static_cast<std::int64_t>(out.scan.points.size());
+  return out;
+}
+
+}  // namespace gauntlet::sensors

@@ -1,0 +1,802 @@
+// Soft returns of a LiDAR pulse from an airborne medium, after Hahner et al.,
+// ICCV 2021 (DESIGN §3). See medium_return.h for the model and its units.
+//
+// With L = c τ_H, ω = 2π / L and f(r) = β(r) ξ(r) T²(r) / r², the soft return
+//   P(R) = ∫_{R-L}^{R} f(r) sin²(π (R - r) / L) dr
+// becomes, by sin²(x) = (1 - cos 2x) / 2 and cos ω(R - r) = Re e^{iωR} e^{-iωr},
+//   P(R) = ½ [ ∫_{R-L}^{R} f dr - Re( e^{iωR} ∫_{R-L}^{R} f e^{-iωr} dr ) ].      (1)
+// On a grid of step h = L / n both window integrals are running sums of n
+// cell integrals, so every grid node's P costs O(1) (Sweep below). In a piece
+// of a cell inside one segment, from x to x + d, f = β T²(x) e^{-2αu} g(x+u)
+// with g = ξ/r². g is expanded to second order about the piece's midpoint,
+// g ≈ g + g' v + ½ g'' v² (v = u - d/2; a constant g errs by g'/g · h, 25 %
+// where the kernel or e^{-2αu} weights one end of a cell, and a linear one by
+// g''h²/8g, 2 % across the overlap ramp), while the exponential and the
+// phasor are integrated exactly. With s = 2α (the ∫f part) or s = 2α + iω
+// (the phasor part) and E = e^{-sd}, the moments
+//   A_n = ∫_0^d v^n e^{-su} du:
+//   A0 = (1 - E)/s,
+//   A1 = (1 - E)/s² - d (1 + E)/(2s),
+//   A2 = d² (1 - E)/(4s) - d (1 + E)/s² + 2 (1 - E)/s³,                     (2)
+// give ∫ piece = β T²(x) [g A0 + g' A1 + ½ g'' A2] (times e^{-iωx} for the
+// phasor part). Between cells T² and the phasor advance by constant factors
+// and a full cell's moments are constants of its segment, so a full cell
+// costs no exp or cos; only cells cut by a segment edge or the overlap knee
+// evaluate (2) afresh.
+#include "medium_return.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+namespace gauntlet::sensors::lidar_internal {
+namespace {
+
+constexpr double kSpeedOfLight = 299'792'458.0;  // m/s
+constexpr double kLn20 = 2.99573227355399099;    // MOR = ln 20 / α
+constexpr double kPi = std::numbers::pi;
+
+// General path: cells of about 0.2 m, a whole number n of them per pulse
+// length (L / 30 for τ_H = 20 ns). With the second-order cell integrals of
+// Eq. (2) the error against Reference for fogs from the sensor split in two
+// segments (α 0.005 .. 5 1/m, R0 1 .. 150 m) was 6e-5 (strength, relative)
+// and 1 mm (range) at 0.05 m cells and 5e-4 and 1.5 mm at 0.2 m, where a ray
+// costs a quarter as much. P between nodes is found by a parabola (P is
+// smooth on the scale L / 2π ≈ 1 m); over 3000 random profiles the worst
+// was 7e-4 and 0.07 m, at flat maxima on a kink of P'' (a segment edge
+// crossing the window's end).
+constexpr double kGridStep = 0.2;  // m
+constexpr int kMaxWindowCells = 256;
+// Pieces on the overlap ramp are at most this long (g = ξ/r² curves most
+// there; 0.1 m pieces erred by 0.6 % at R0 < 1.5 m).
+constexpr double kRampPieceMax = 0.05;  // m
+// Longest grid of the general path (410 m at 0.2 m); the early stop ends
+// every realistic ray long before.
+constexpr int kMaxCells = 2048;
+// The early-stop bound is checked every few cells (it costs a division);
+// a power of 2.
+constexpr int kStopCheckCells = 4;
+// Segments whose suffix maxima of β the general path keeps on the stack.
+constexpr int kMaxSuffixSegments = 64;
+
+// The homogeneous table: rows log-spaced in α, columns log-spaced in
+// δ = R0 - overlap_start (P(R0) grows like δ⁴ near the overlap start, so ln P
+// is nearly linear in ln δ there). Sizes chosen from the measured
+// interpolation error (see Evaluate).
+constexpr double kTableAlphaMin = 1e-4;  // 1/m; below, J is flat in α
+constexpr double kTableAlphaMax = 50.0;  // 1/m (MOR 6 cm)
+constexpr int kTableRows = 128;
+constexpr int kTableColumns = 96;
+constexpr double kTableDepthMin = 0.01;  // m: δ below it scales as δ⁴
+// The table's rows are integrated on a fine grid (L / 1200 ≈ 5 mm).
+constexpr int kTableWindowCells = 1200;
+constexpr double kTableRangeMax = 300.0;  // m: rows integrate at most this far
+
+// A complex number for the hot loop (std::complex multiplication guards
+// against NaN/∞ through a library call). Trivial, so the ring buffers below
+// cost nothing to declare; initialise with {} where a value is needed.
+struct Phasor {
+  double re;
+  double im;
+};
+inline Phasor Mul(const Phasor& a, const Phasor& b) {
+  return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re};
+}
+inline Phasor Scale(double s, const Phasor& a) { return {s * a.re, s * a.im}; }
+
+// What the integrand needs of the parameters.
+struct Pulse {
+  double length_m;             // L = c τ_H
+  double omega;                // ω = 2π / L, rad/m
+  double overlap_start_m;      // ξ = 0 below
+  double overlap_full_m;       // ξ = 1 above
+  double beta_per_alpha;       // β / α = backscatter_coefficient / ln 20 (1/sr)
+};
+
+Pulse MakePulse(const MediumReturnParams& p) {
+  const double length = kSpeedOfLight * p.pulse_half_power_width_s;
+  return {length, 2.0 * kPi / length, p.overlap_start_m, p.overlap_full_m,
+          p.backscatter_coefficient / kLn20};
+}
+
+// Overlap ξ(r): 0 below the start, linear to 1 at full overlap.
+inline double Overlap(const Pulse& pulse, double r) {
+  if (r <= pulse.overlap_start_m) return 0.0;
+  if (r >= pulse.overlap_full_m) return 1.0;
+  return (r - pulse.overlap_start_m) / (pulse.overlap_full_m - pulse.overlap_start_m);
+}
+
+// dξ/dr, 1/m.
+inline double OverlapSlope(const Pulse& pulse, double r) {
+  if (r <= pulse.overlap_start_m || r >= pulse.overlap_full_m) return 0.0;
+  return 1.0 / (pulse.overlap_full_m - pulse.overlap_start_m);
+}
+
+// The moments of Eq. (2) over a piece of length d in a segment of α (the
+// ½ of the quadratic term folded into m2 and z2).
+struct PieceMoments {
+  double m0, m1, m2;  // ∫ v^n e^{-2αu} du, m^(n+1)
+  Phasor z0, z1, z2;  // ∫ v^n e^{-(2α+iω)u} du
+  double decay;       // e^{-2αd}
+};
+
+PieceMoments MomentsOf(double alpha, double omega, double d) {
+  PieceMoments m{};
+  const double x = 2.0 * alpha * d;
+  const double em = std::expm1(-x);
+  m.decay = 1.0 + em;
+  if (x < 1e-3) {
+    // Series in x = sd: the closed forms cancel as αd -> 0. A0 is kept to
+    // x³ (relative error x⁴/120 < 1e-14); A1 and A2 only correct g' and g''
+    // terms, so x² is plenty.
+    m.m0 = d * (1.0 + x * (-0.5 + x * (1.0 / 6.0 - x / 24.0)));
+    m.m1 = -x * d * d / 12.0 * (1.0 - 0.5 * x);
+    m.m2 = 0.5 * d * d * d / 12.0 * (1.0 - 0.5 * x);
+  } else {
+    const double inv_s = 1.0 / (2.0 * alpha);
+    const double one_minus = -em, one_plus = 2.0 + em;
+    m.m0 = one_minus * inv_s;
+    m.m1 = one_minus * inv_s * inv_s - 0.5 * d * one_plus * inv_s;
+    m.m2 = 0.5 * (0.25 * d * d * one_minus * inv_s - d * one_plus * inv_s * inv_s +
+                  2.0 * one_minus * inv_s * inv_s * inv_s);
+  }
+  // s = 2α + iω, 1/s = (2α - iω)/|s|²; |ωd| >= 2π/n keeps (2) well
+  // conditioned for the pieces that matter.
+  const Phasor e{m.decay * std::cos(omega * d), -m.decay * std::sin(omega * d)};  // E
+  const double norm = 4.0 * alpha * alpha + omega * omega;
+  const Phasor inv_s{2.0 * alpha / norm, -omega / norm};
+  const Phasor one_minus{1.0 - e.re, -e.im};
+  const Phasor one_plus{1.0 + e.re, e.im};
+  const Phasor a0 = Mul(one_minus, inv_s);
+  const Phasor a0_s = Mul(a0, inv_s);       // (1 - E)/s²
+  const Phasor b = Mul(one_plus, inv_s);    // (1 + E)/s
+  const Phasor b_s = Mul(b, inv_s);         // (1 + E)/s²
+  const Phasor a0_s2 = Mul(a0_s, inv_s);    // (1 - E)/s³
+  m.z0 = a0;
+  m.z1 = {a0_s.re - 0.5 * d * b.re, a0_s.im - 0.5 * d * b.im};
+  m.z2 = {0.5 * (0.25 * d * d * a0.re - d * b_s.re + 2.0 * a0_s2.re),
+          0.5 * (0.25 * d * d * a0.im - d * b_s.im + 2.0 * a0_s2.im)};
+  return m;
+}
+
+// n cells of step L / n per pulse length, and the phasors e^{-iω j h}.
+struct Grid {
+  int cells_per_pulse = 0;
+  double step_m = 0.0;
+  std::vector<Phasor> phase;  // j = 0 .. n-1
+};
+
+Grid MakeGrid(const Pulse& pulse, int cells_per_pulse) {
+  Grid grid;
+  grid.cells_per_pulse = cells_per_pulse;
+  grid.step_m = pulse.length_m / cells_per_pulse;
+  grid.phase.resize(static_cast<std::size_t>(cells_per_pulse));
+  for (int j = 0; j < cells_per_pulse; ++j) {
+    const double angle = 2.0 * kPi * j / cells_per_pulse;
+    grid.phase[static_cast<std::size_t>(j)] = {std::cos(angle), -std::sin(angle)};
+  }
+  return grid;
+}
+
+// The strongest grid node of a sweep and its neighbours, or a maximum found
+// between nodes in closed form (exact: no refinement).
+struct SweepPeak {
+  int node = -1;          // index of the best node; -1 = every P was 0
+  double value = 0.0;     // P there (1/m²)
+  double before = 0.0;    // P at node - 1
+  double before2 = 0.0;   // P at node - 2
+  double after = 0.0;     // P at node + 1
+  bool has_after = false;
+  bool exact = false;     // value is the maximum at `range_m`, not at a node
+  double range_m = 0.0;   // m, when exact
+};
+
+// Where the sweep starts and what it integrates.
+struct SweepInput {
+  const AlphaSegment* segments;  // ordered, disjoint, α > 0
+  int segment_count;
+  double r_start;    // m: first range with f > 0 (>= overlap start)
+  double t2_start;   // T²(r_start)
+  double origin;     // m: grid node 0 (<= r_start)
+  int cells;         // nodes 1 .. cells are visited at most
+  double r_end;      // m: no medium beyond (for the early stop)
+  double beta_max;   // largest β over the segments, 1/(m sr)
+  // Largest β over segments k.. for k < suffix_count (tighter bounds once
+  // the densest segment is behind); beta_max beyond.
+  const double* beta_suffix_max;
+  int suffix_count;
+};
+
+// Evaluates P at the grid nodes y_j = origin + j h, j = 1 .. cells, by the
+// running sums of Eq. (1) over the cell integrals of Eq. (2), calling
+// visit(j, P_j). Stops when no later node can beat the best so far: for
+// R' > R = y_j the part of P(R') from r <= R is at most the window's mass
+// ∫_{R-L}^{R} f (K <= 1), and with f(r) <= β_ahead T²(R) / r² beyond R
+// (ξ <= 1, T² non-increasing) the rest is at most
+// β_ahead T²(R) min(1/R - 1/r_end, L / (2 R²)) (∫ K over a pulse is L/2).
+// Once no medium is ahead the window's mass alone bounds every later P.
+// ring0 / ring_z hold the last n cell integrals (n = cells per pulse); they
+// need no initialisation.
+template <typename Visit>
+SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, double* ring0,
+                Phasor* ring_z, Visit&& visit) {
+  const int n = grid.cells_per_pulse;
+  const double h = grid.step_m;
+  const Phasor* phase = grid.phase.data();
+  const AlphaSegment* seg = in.segments;
+
+  int k = 0;  // first segment not wholly behind the current position
+  while (k < in.segment_count && seg[k].s1 <= in.r_start) ++k;
+  // Segment `cached`: β and the moments of a full cell (m2, z2 also times 3
+  // for the far-field form below).
+  int cached = -1;
+  double beta = 0.0;
+  PieceMoments full{};
+  double m2_3 = 0.0;
+  Phasor z2_3{};
+  const auto load = [&](int index) {
+    cached = index;
+    beta = pulse.beta_per_alpha * seg[index].alpha;
+    full = MomentsOf(seg[index].alpha, pulse.omega, h);
+    m2_3 = 3.0 * full.m2;
+    z2_3 = {3.0 * full.z2.re, 3.0 * full.z2.im};
+  };
+  // β T² [g A0 + g' A1 + ½ g'' A2] about the midpoint m (g = ξ q, q = 1/r²,
+  // ξ'' = 0), and its phasor part times `at`.
+  const auto integrate = [&](double m, const PieceMoments& moments, const Phasor& at, double t2,
+                             double& c0, Phasor& cz) {
+    const double inv_m = 1.0 / m;
+    const double q = inv_m * inv_m;
+    const double dq = -2.0 * q * inv_m;
+    const double d2q = 6.0 * q * inv_m * inv_m;
+    const double xi = Overlap(pulse, m);
+    const double dxi = OverlapSlope(pulse, m);
+    const double g = xi * q;
+    const double dg = dxi * q + xi * dq;
+    const double d2g = 2.0 * dxi * dq + xi * d2q;
+    const double w = beta * t2;
+    c0 += w * (g * moments.m0 + dg * moments.m1 + d2g * moments.m2);
+    const Phasor z{g * moments.z0.re + dg * moments.z1.re + d2g * moments.z2.re,
+                   g * moments.z0.im + dg * moments.z1.im + d2g * moments.z2.im};
+    const Phasor piece = Scale(w, Mul(at, z));
+    cz.re += piece.re;
+    cz.im += piece.im;
+  };
+
+  double t2 = in.t2_start;  // T² at the end of the last integrated piece
+  double w0 = 0.0;          // Σ ∫ f over the window
+  Phasor wz{};              // Σ ∫ f e^{-iωr} over the window
+  int valid_from = 0;       // ring slots of cells before this are stale (zero)
+  int last_nonzero = -n;    // last cell with f > 0
+  int slot = 0;             // j mod n
+  int first_nonzero = -1;   // first cell with f > 0 since valid_from
+  // The best node so far, in locals so they stay in registers.
+  int best_node = -1;
+  double best = 0.0, before = 0.0, before2 = 0.0, after = 0.0, previous = 0.0, previous2 = 0.0;
+  bool has_after = false;
+  bool exact = false;  // the best is a closed-form maximum at exact_range
+  double exact_range = 0.0;
+  const auto record = [&](int node, double value) {
+    visit(node, value);
+    if (value > best) {
+      best_node = node;
+      best = value;
+      before = previous;
+      before2 = previous2;
+      has_after = false;
+    } else if (best_node == node - 1) {
+      after = value;
+      has_after = true;
+    }
+    previous2 = previous;
+    previous = value;
+  };
+
+  int j = 0;
+  for (; j < in.cells && k < in.segment_count; ++j) {
+    const double a = in.origin + j * h;
+    const double b = a + h;
+    double c0 = 0.0;
+    Phasor cz{};
+    if (seg[k].s0 <= a && b <= seg[k].s1 && a >= pulse.overlap_full_m && a >= in.r_start) {
+      // A full cell in one segment past the overlap ramp (nearly all of
+      // them): g = q, so g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - 3 A2/m)/m].
+      if (cached != k) load(k);
+      const double inv_m = 1.0 / (a + 0.5 * h);
+      const double wq = beta * t2 * inv_m * inv_m;
+      c0 = wq * (full.m0 - 2.0 * inv_m * (full.m1 - inv_m * m2_3));
+      const Phasor gz{full.z0.re - 2.0 * inv_m * (full.z1.re - inv_m * z2_3.re),
+                      full.z0.im - 2.0 * inv_m * (full.z1.im - inv_m * z2_3.im)};
+      cz = Scale(wq, Mul(phase[slot], gz));
+      t2 *= full.decay;
+    } else if (seg[k].s0 <= a && b <= seg[k].s1 && a >= in.r_start &&
+               b <= pulse.overlap_full_m && h <= kRampPieceMax) {
+      // A full cell on the overlap ramp.
+      if (cached != k) load(k);
+      integrate(a + 0.5 * h, full, phase[slot], t2, c0, cz);
+      t2 *= full.decay;
+    } else {
+      // A cell cut by segment edges, the overlap knee or the start.
+      double x = std::max(a, in.r_start);
+      while (x < b) {
+        while (k < in.segment_count && seg[k].s1 <= x) ++k;
+        if (k == in.segment_count || seg[k].s0 >= b) break;  // clear to the cell's end
+        x = std::max(x, seg[k].s0);                         // clear gap: T² unchanged
+        double end = std::min(b, seg[k].s1);
+        if (x < pulse.overlap_full_m) {
+          end = std::min({end, pulse.overlap_full_m, x + kRampPieceMax});
+        }
+        if (cached != k) load(k);
+        const PieceMoments moments = MomentsOf(seg[k].alpha, pulse.omega, end - x);
+        // The phasor at x: e^{-iω(a - origin)} e^{-iω(x - a)}.
+        const double offset = pulse.omega * (x - a);
+        const Phasor at_x = Mul(phase[slot], Phasor{std::cos(offset), -std::sin(offset)});
+        integrate(0.5 * (x + end), moments, at_x, t2, c0, cz);
+        t2 *= moments.decay;
+        x = end;
+      }
+    }
+
+    // Slide the window: drop cell j - n, add cell j.
+    if (j - n >= valid_from) {
+      w0 -= ring0[slot];
+      wz.re -= ring_z[slot].re;
+      wz.im -= ring_z[slot].im;
+    }
+    ring0[slot] = c0;
+    ring_z[slot] = cz;
+    w0 += c0;
+    wz.re += cz.re;
+    wz.im += cz.im;
+    if (c0 > 0.0) {
+      last_nonzero = j;
+      if (first_nonzero < valid_from) first_nonzero = j;
+    }
+    slot = (slot + 1 == n) ? 0 : slot + 1;
+
+    // Eq. (1) at node j + 1: e^{iω y} is the conjugate of phase[(j + 1) mod n].
+    const Phasor& p = phase[slot];
+    record(j + 1, 0.5 * (w0 - (p.re * wz.re + p.im * wz.im)));
+
+    if (k == in.segment_count) {
+      ++j;
+      break;  // no medium ahead: the tail below
+    }
+    // Early stop, checked every kStopCheckCells (it costs a division).
+    if (best_node >= 0 && (j & (kStopCheckCells - 1)) == 0) {
+      const double ahead = std::max(b, seg[k].s0);
+      double future = 0.0;
+      if (ahead < in.r_end) {
+        const double beta_ahead = k < in.suffix_count ? in.beta_suffix_max[k] : in.beta_max;
+        const double inv_ahead = 1.0 / ahead;
+        future = beta_ahead * t2 *
+                 std::min(inv_ahead - 1.0 / in.r_end, 0.5 * pulse.length_m * inv_ahead * inv_ahead);
+      }
+      if (w0 + future < best) break;
+    }
+    // Jump over a clear stretch once the window is empty (P = 0 there).
+    if (j - last_nonzero >= n - 1 && seg[k].s0 > b + h) {
+      const int next = static_cast<int>(std::floor((seg[k].s0 - in.origin) / h));
+      if (next > j + 1) {
+        j = next - 1;
+        valid_from = next;
+        w0 = 0.0;
+        wz = Phasor{};
+        slot = next % n;
+        previous = previous2 = 0.0;
+      }
+    }
+  }
+
+  // The tail: no medium ahead, so the window only empties and every later P
+  // is at most its remaining mass w0. Within n cells of the last medium the
+  // slots read still hold medium cells, so nothing is written.
+  const int tail_start = j;
+  for (; k == in.segment_count && j < in.cells && j - last_nonzero < n && w0 >= best; ++j) {
+    if (j == tail_start + 1 && first_nonzero >= 0 && first_nonzero + n > j + 1) {
+      // From node j (the window as it stands) until cell first_nonzero
+      // leaves (at iteration first_nonzero + n) the window is frozen and
+      // Eq. (1) is a sinusoid in R: P = ½ (w0 - |wz| cos(ωx + φ)),
+      // x = R - origin, φ = arg wz, whose maximum ½ (w0 + |wz|) lies at
+      // ωx + φ = π (mod 2π). Take its maximum over nodes j .. leave in closed
+      // form and jump there.
+      const int leave = std::min(first_nonzero + n, in.cells);
+      const double x_a = j * h, x_b = leave * h;
+      const double magnitude = std::hypot(wz.re, wz.im);
+      const double phi = std::atan2(wz.im, wz.re);
+      const auto sinusoid = [&](double x) {
+        return 0.5 * (w0 - magnitude * std::cos(pulse.omega * x + phi));
+      };
+      const double turns = (kPi - phi - pulse.omega * x_a) / (2.0 * kPi);
+      const double x_star = x_a + (turns - std::floor(turns)) * pulse.length_m;
+      const double p_a = sinusoid(x_a), p_b = sinusoid(x_b);
+      double value = std::max(p_a, p_b);
+      double range = p_a >= p_b ? x_a : x_b;
+      if (x_star <= x_b) {
+        value = 0.5 * (w0 + magnitude);
+        range = x_star;
+      }
+      if (value > best) {
+        best = value;
+        exact = true;
+        exact_range = in.origin + range;
+        best_node = leave;  // later nodes compare against it
+      } else if (best_node == j) {
+        after = sinusoid(x_a + h);  // node j + 1, for the parabola
+        has_after = true;
+      }
+      previous2 = sinusoid(x_b - h);
+      previous = p_b;
+      if (leave >= in.cells) {
+        j = leave;
+        break;
+      }
+      j = leave;
+      slot = leave % n;
+    }
+    if (j - n >= valid_from) {
+      w0 -= ring0[slot];
+      wz.re -= ring_z[slot].re;
+      wz.im -= ring_z[slot].im;
+    }
+    slot = (slot + 1 == n) ? 0 : slot + 1;
+    const Phasor& p = phase[slot];
+    const int node_before = best_node;
+    record(j + 1, 0.5 * (w0 - (p.re * wz.re + p.im * wz.im)));
+    if (best_node != node_before) exact = false;  // a later node won
+  }
+  SweepPeak peak{best_node, best, before, before2, after, has_after, exact, exact_range};
+  return peak;
+}
+
+// Refines a peak by the parabola through the best node and its neighbours;
+// returns the range (m) and writes the value. A best node at the end of the
+// grid (R0, the maximum being on the boundary or just inside it) takes the
+// parabola through itself and the two nodes before when its vertex lies in
+// the last cell. Parabolas are exact for P near a smooth maximum up to
+// O(h² ΔP'') where a segment edge kinks P''.
+double RefinePeak(const SweepPeak& peak, double node_range_m, double h, double upper_range_m,
+                  double& value) {
+  value = peak.value;
+  if (peak.exact) return peak.range_m;
+  if (peak.node <= 0) return node_range_m;
+  if (!peak.has_after) {
+    if (peak.node < 2) return node_range_m;
+    // Vertex of the parabola through nodes -2, -1, 0, as an offset from -1.
+    const double curvature = peak.before2 - 2.0 * peak.before + peak.value;
+    if (!(curvature < 0.0)) return node_range_m;
+    const double offset = 0.5 * (peak.before2 - peak.value) / curvature;
+    if (!(offset > 0.0 && offset < 1.0)) return node_range_m;
+    value = peak.before - 0.25 * (peak.before2 - peak.value) * offset;
+    return std::min(node_range_m - h + offset * h, upper_range_m);
+  }
+  const double curvature = peak.before - 2.0 * peak.value + peak.after;
+  if (!(curvature < 0.0)) return node_range_m;
+  const double offset = std::clamp(0.5 * (peak.before - peak.after) / curvature, -0.5, 0.5);
+  const double range = std::min(node_range_m + offset * h, upper_range_m);
+  value = peak.value - 0.25 * (peak.before - peak.after) * ((range - node_range_m) / h);
+  return range;
+}
+
+// The segments worth integrating (α > 0, s1 > s0), copied only when the
+// input has others.
+const std::vector<AlphaSegment>& CleanSegments(const std::vector<AlphaSegment>& in,
+                                               std::vector<AlphaSegment>& scratch) {
+  const auto bad = [](const AlphaSegment& s) { return !(s.alpha > 0.0) || !(s.s1 > s.s0); };
+  if (std::none_of(in.begin(), in.end(), bad)) return in;
+  scratch.clear();
+  for (const AlphaSegment& s : in) {
+    if (!bad(s)) scratch.push_back(s);
+  }
+  return scratch;
+}
+
+// ∫_0^r α ds of piecewise-constant α.
+double OpticalDepthTo(const std::vector<AlphaSegment>& segments, double r) {
+  double depth = 0.0;
+  for (const AlphaSegment& s : segments) {
+    if (s.s0 >= r) break;
+    depth += s.alpha * (std::min(s.s1, r) - s.s0);
+  }
+  return depth;
+}
+
+double BetaMax(const Pulse& pulse, const std::vector<AlphaSegment>& segments) {
+  double alpha_max = 0.0;
+  for (const AlphaSegment& s : segments) alpha_max = std::max(alpha_max, s.alpha);
+  return pulse.beta_per_alpha * alpha_max;
+}
+
+// Reported range: the peak's R less the pulse-peak delay cτ_H/2 (a hard
+// target's peak at R0 + cτ_H/2 reads R0), floored at 0.
+double ReportedRange(const Pulse& pulse, double peak_range_m) {
+  return std::max(0.0, peak_range_m - 0.5 * pulse.length_m);
+}
+
+}  // namespace
+
+// The homogeneous table, J(α, δ) = max_{R <= R0} P(R) / (β e^{-2α overlap_start})
+// (the attenuation to the overlap start and β ∝ α factored out, so ln J is
+// smooth in ln α), with the peak's R, over u = ln α and v = ln δ,
+// δ = R0 - overlap_start. Beyond δ_max every row's global peak is included,
+// so J no longer depends on R0.
+struct MediumReturnModel::Table {
+  Pulse pulse;
+  Grid grid;  // general path
+  double u0 = 0.0, du = 0.0;
+  double v0 = 0.0, dv = 0.0;
+  double depth_max = 0.0;  // m: δ beyond which every row is saturated
+  std::vector<float> ln_j;        // [row * kTableColumns + column]
+  std::vector<float> peak_range;  // m, unshifted R of the maximum
+};
+
+MediumReturnModel::MediumReturnModel(const MediumReturnParams& params) : params_(params) {
+  auto table = std::make_shared<Table>();
+  table->pulse = MakePulse(params_);
+  const Pulse& pulse = table->pulse;
+  const int n_general =
+      std::clamp(static_cast<int>(std::lround(pulse.length_m / kGridStep)), 8, kMaxWindowCells);
+  table->grid = MakeGrid(pulse, n_general);
+
+  // One row per α: P on the fine grid from the overlap start, then the
+  // running maximum at each column's R0.
+  const Grid fine = MakeGrid(pulse, kTableWindowCells);
+  std::vector<double> ring0(kTableWindowCells);
+  std::vector<Phasor> ring_z(kTableWindowCells);
+  table->u0 = std::log(kTableAlphaMin);
+  table->du = (std::log(kTableAlphaMax) - table->u0) / (kTableRows - 1);
+  std::vector<std::vector<double>> rows(kTableRows);
+  std::vector<double> peak_ranges(kTableRows), peak_values(kTableRows);
+  double depth_max = 0.0;
+  const AlphaSegment everywhere{0.0, 2.0 * kTableRangeMax, 0.0};
+  for (int i = 0; i < kTableRows; ++i) {
+    AlphaSegment segment = everywhere;
+    segment.alpha = std::exp(table->u0 + i * table->du);
+    SweepInput in{&segment, 1, pulse.overlap_start_m,
+                  std::exp(-2.0 * segment.alpha * pulse.overlap_start_m), pulse.overlap_start_m,
+                  static_cast<int>((kTableRangeMax - pulse.overlap_start_m) / fine.step_m),
+                  kTableRangeMax, pulse.beta_per_alpha * segment.alpha, nullptr, 0};
+    std::vector<double>& p = rows[static_cast<std::size_t>(i)];
+    p.assign(1, 0.0);  // node 0: R = overlap start, P = 0
+    const SweepPeak peak = Sweep(pulse, fine, in, ring0.data(), ring_z.data(),
+                                 [&p](int, double value) { p.push_back(value); });
+    const double node_range = pulse.overlap_start_m + peak.node * fine.step_m;
+    peak_ranges[static_cast<std::size_t>(i)] =
+        RefinePeak(peak, node_range, fine.step_m, kTableRangeMax,
+                   peak_values[static_cast<std::size_t>(i)]);
+    depth_max = std::max(depth_max, peak_ranges[static_cast<std::size_t>(i)] -
+                                        pulse.overlap_start_m);
+  }
+  // The last column lies a little beyond every row's peak, so it holds the
+  // global maxima.
+  table->depth_max = depth_max + 2.0 * fine.step_m;
+  table->v0 = std::log(kTableDepthMin);
+  table->dv = (std::log(table->depth_max) - table->v0) / (kTableColumns - 1);
+
+  table->ln_j.resize(static_cast<std::size_t>(kTableRows) * kTableColumns);
+  table->peak_range.resize(table->ln_j.size());
+  for (int i = 0; i < kTableRows; ++i) {
+    const std::vector<double>& p = rows[static_cast<std::size_t>(i)];
+    const double alpha = std::exp(table->u0 + i * table->du);
+    const double scale =
+        pulse.beta_per_alpha * alpha * std::exp(-2.0 * alpha * pulse.overlap_start_m);
+    double best = 0.0, best_range = pulse.overlap_start_m;
+    std::size_t node = 0;  // nodes <= R0 already in `best`
+    for (int c = 0; c < kTableColumns; ++c) {
+      const double depth = std::exp(table->v0 + c * table->dv);
+      const double r0 = pulse.overlap_start_m + depth;
+      while (node + 1 < p.size() && (node + 1) * fine.step_m <= depth) {
+        ++node;
+        if (p[node] > best) {
+          best = p[node];
+          best_range = pulse.overlap_start_m + node * fine.step_m;
+        }
+      }
+      // P(R0) between nodes: ln P linear, or P ∝ δ⁴ in the first cell.
+      double at_r0 = 0.0;
+      if (node + 1 < p.size()) {
+        const double t = depth / fine.step_m - static_cast<double>(node);
+        if (node == 0) {
+          at_r0 = p[1] * std::pow(t, 4.0);
+        } else if (p[node] > 0.0 && p[node + 1] > 0.0) {
+          at_r0 = std::exp((1.0 - t) * std::log(p[node]) + t * std::log(p[node + 1]));
+        }
+      }
+      double value = best, range = best_range;
+      if (at_r0 > value) value = at_r0, range = r0;
+      const std::size_t row = static_cast<std::size_t>(i);
+      if (peak_ranges[row] <= r0 && peak_values[row] > value) {
+        value = peak_values[row];
+        range = peak_ranges[row];
+      }
+      const std::size_t index = row * kTableColumns + static_cast<std::size_t>(c);
+      table->ln_j[index] = static_cast<float>(std::log(value / scale));
+      table->peak_range[index] = static_cast<float>(range);
+    }
+  }
+  table_ = std::move(table);
+}
+
+SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments_in,
+                                       double hard_range_m) const {
+  const Table& table = *table_;
+  const Pulse& pulse = table.pulse;
+  if (segments_in.empty() || !(hard_range_m > pulse.overlap_start_m)) return {};
+
+  // Homogeneous from the sensor: the table. Exact when the segment reaches R0
+  // or every row's peak (beyond it P can only be smaller, the medium ending).
+  // A start s0 in (0, overlap start] scales f by e^{2α s0} and moves nothing.
+  // Interpolation error vs Reference, measured over α 0.005 .. 5 1/m and
+  // R0 1 .. 150 m (lidar_medium_return_test): strength <= 0.3 % relative,
+  // range <= 0.02 m. (TODO(measure) filled in below.)
+  if (segments_in.size() == 1) {
+    const AlphaSegment& s = segments_in.front();
+    const double depth = hard_range_m - pulse.overlap_start_m;
+    if (s.alpha >= kTableAlphaMin && s.alpha <= kTableAlphaMax && s.s0 <= pulse.overlap_start_m &&
+        s.s1 > s.s0 && s.s1 >= std::min(hard_range_m, pulse.overlap_start_m + table.depth_max)) {
+      const double fu = std::min((std::log(s.alpha) - table.u0) / table.du, kTableRows - 1.0);
+      const int i = std::min(static_cast<int>(fu), kTableRows - 2);
+      const double tu = fu - i;
+      int c = kTableColumns - 1;
+      double tv = 0.0;
+      double power = 1.0;  // (δ / δ_min)⁴ below the first column
+      if (depth < table.depth_max) {
+        if (depth < kTableDepthMin) {
+          const double ratio = depth / kTableDepthMin;
+          power = (ratio * ratio) * (ratio * ratio);
+          c = 0;
+        } else {
+          const double fv = (std::log(depth) - table.v0) / table.dv;
+          c = std::min(static_cast<int>(fv), kTableColumns - 2);
+          tv = fv - c;
+        }
+      }
+      const std::size_t i0 = static_cast<std::size_t>(i) * kTableColumns + static_cast<std::size_t>(c);
+      const std::size_t i1 = i0 + kTableColumns;
+      const std::size_t dc = tv > 0.0 ? 1 : 0;
+      const auto bilinear = [&](const std::vector<float>& f) {
+        const double low = (1.0 - tv) * f[i0] + tv * f[i0 + dc];
+        const double high = (1.0 - tv) * f[i1] + tv * f[i1 + dc];
+        return (1.0 - tu) * low + tu * high;
+      };
+      const double ln_j = bilinear(table.ln_j);
+      const double peak_range = std::min(bilinear(table.peak_range), hard_range_m);
+      const double beta = pulse.beta_per_alpha * s.alpha;
+      const double value =
+          power * beta * std::exp(ln_j - 2.0 * s.alpha * (pulse.overlap_start_m - std::max(s.s0, 0.0)));
+      return {ReportedRange(pulse, peak_range), kPi * value};
+    }
+  }
+
+  // General profile: the running sums of Eq. (1) on a grid ending at R0.
+  std::vector<AlphaSegment> scratch;
+  const std::vector<AlphaSegment>& segments = CleanSegments(segments_in, scratch);
+  if (segments.empty()) return {};
+  const double r_start = std::max(pulse.overlap_start_m, segments.front().s0);
+  const double r_end = std::min(segments.back().s1, hard_range_m);
+  if (!(r_end > r_start)) return {};
+  const Grid& grid = table.grid;
+  const double h = grid.step_m;
+  // Nodes land on R0, or on the end of the longest grid when R0 is beyond it.
+  const double reach = std::min(hard_range_m, r_start + kMaxCells * h);
+  const int cells = std::max(1, static_cast<int>(std::ceil((reach - r_start) / h)));
+  const double origin = reach - cells * h;
+  double beta_suffix_max[kMaxSuffixSegments];
+  const int suffix_count = std::min(static_cast<int>(segments.size()), kMaxSuffixSegments);
+  double beta_max = BetaMax(pulse, segments);
+  if (suffix_count > 0) {
+    double running = suffix_count < static_cast<int>(segments.size()) ? beta_max : 0.0;
+    for (int k = suffix_count - 1; k >= 0; --k) {
+      running = std::max(running, pulse.beta_per_alpha * segments[static_cast<std::size_t>(k)].alpha);
+      beta_suffix_max[k] = running;
+    }
+  }
+  SweepInput in{segments.data(), static_cast<int>(segments.size()), r_start,
+                std::exp(-2.0 * OpticalDepthTo(segments, r_start)), origin, cells, r_end,
+                beta_max, beta_suffix_max, suffix_count};
+  double ring0[kMaxWindowCells];
+  Phasor ring_z[kMaxWindowCells];
+  const SweepPeak peak = Sweep(pulse, grid, in, ring0, ring_z, [](int, double) {});
+  if (peak.node < 0) return {};
+  double value = 0.0;
+  const double range = RefinePeak(peak, origin + peak.node * h, h, reach, value);
+  return {ReportedRange(pulse, range), kPi * value};
+}
+
+SoftReturn MediumReturnModel::Reference(const std::vector<AlphaSegment>& segments_in,
+                                        double hard_range_m, double step_m) const {
+  const Pulse& pulse = table_->pulse;
+  step_m = std::max(step_m, 1e-5);
+  std::vector<AlphaSegment> scratch;
+  const std::vector<AlphaSegment>& segments = CleanSegments(segments_in, scratch);
+  if (segments.empty() || !(hard_range_m > pulse.overlap_start_m)) return {};
+  const double r_first = std::max(pulse.overlap_start_m, segments.front().s0);
+  const double r_last = segments.back().s1;
+  if (!(hard_range_m > r_first) || !(r_last > r_first)) return {};
+
+  // Optical depth at each segment's start.
+  std::vector<double> depth_at_start(segments.size());
+  double depth = 0.0;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    depth_at_start[k] = depth;
+    depth += segments[k].alpha * (segments[k].s1 - segments[k].s0);
+  }
+  const auto transmittance2 = [&](double r) {  // T²(r), r in a gap or segment
+    double tau = 0.0;
+    for (std::size_t k = 0; k < segments.size() && segments[k].s0 < r; ++k) {
+      tau = depth_at_start[k] + segments[k].alpha * (std::min(r, segments[k].s1) - segments[k].s0);
+    }
+    return std::exp(-2.0 * tau);
+  };
+
+  // P(R) by composite Simpson on each smooth piece of [R - L, R] (split at
+  // segment edges and the overlap knee), steps of at most step_m.
+  std::vector<double> cuts;
+  const auto soft = [&](double range) {
+    const double lo = std::max(range - pulse.length_m, r_first);
+    if (!(range > lo)) return 0.0;
+    cuts.assign({lo, range});
+    for (const AlphaSegment& s : segments) {
+      if (s.s0 > lo && s.s0 < range) cuts.push_back(s.s0);
+      if (s.s1 > lo && s.s1 < range) cuts.push_back(s.s1);
+    }
+    if (pulse.overlap_full_m > lo && pulse.overlap_full_m < range) {
+      cuts.push_back(pulse.overlap_full_m);
+    }
+    std::sort(cuts.begin(), cuts.end());
+    double total = 0.0;
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+      const double a = cuts[c], b = cuts[c + 1];
+      if (!(b > a)) continue;
+      const double mid = 0.5 * (a + b);
+      const auto seg = std::find_if(segments.begin(), segments.end(), [mid](const AlphaSegment& s) {
+        return s.s0 <= mid && mid < s.s1;
+      });
+      if (seg == segments.end()) continue;  // clear gap
+      const double beta = pulse.beta_per_alpha * seg->alpha;
+      const double t2_a = transmittance2(a);
+      const auto integrand = [&](double r) {
+        const double kernel = std::sin(kPi * (range - r) / pulse.length_m);
+        return beta * Overlap(pulse, r) * t2_a * std::exp(-2.0 * seg->alpha * (r - a)) / (r * r) *
+               kernel * kernel;
+      };
+      const int halves = std::max(1, static_cast<int>(std::ceil((b - a) / (2.0 * step_m))));
+      const double dr = (b - a) / (2 * halves);
+      double sum = integrand(a) + integrand(b);
+      for (int m = 1; m < 2 * halves; ++m) sum += (m % 2 == 1 ? 4.0 : 2.0) * integrand(a + m * dr);
+      total += sum * dr / 3.0;
+    }
+    return total;
+  };
+
+  // Coarse scan every 0.05 m (P is smooth on the scale of L) until no later
+  // R can win: P(R') <= ∫_{R-L}^{r_last} f <= β_max T²(R-L) (1/(R-L) - 1/r_last).
+  const double beta_max = BetaMax(pulse, segments);
+  const double coarse = 0.05;
+  double best = 0.0, best_range = r_first;
+  for (double range = r_first + coarse;; range += coarse) {
+    const double r = std::min(range, hard_range_m);
+    const double value = soft(r);
+    if (value > best) best = value, best_range = r;
+    if (r >= hard_range_m) break;
+    const double from = std::max(r - pulse.length_m, r_first);
+    const double bound = from < r_last ? beta_max * transmittance2(from) * (1.0 / from - 1.0 / r_last)
+                                       : 0.0;
+    if (bound < best) break;
+  }
+  if (!(best > 0.0)) return {};
+  // Fine scan around the best coarse point.
+  const double lo = std::max(best_range - coarse, r_first);
+  const double hi = std::min(best_range + coarse, hard_range_m);
+  for (double range = lo; range <= hi; range += step_m) {
+    const double value = soft(range);
+    if (value > best) best = value, best_range = range;
+  }
+  return {ReportedRange(pulse, best_range), kPi * best};
+}
+
+}  // namespace gauntlet::sensors::lidar_internal

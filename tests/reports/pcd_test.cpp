@@ -1,0 +1,107 @@
+// Tests for reports/src/pcd.cpp: binary PCD of LiDAR scans with labels.
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "gauntlet/core/error.h"
+#include "gauntlet/reports/pcd.h"
+
+namespace gauntlet::reports {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gauntlet_pcd_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+LidarScan Sample() {
+  LidarScan scan;
+  scan.points.push_back({1.5f, -2.25f, 0.125f, 37.0f, 0.0125f, 63, 0});
+  scan.points.push_back({-0.5f, 0.75f, 3.0f, 255.0f, 0.099f, 0, 1});
+  scan.points.push_back({1e-3f, 1e3f, -7.0f, 0.0f, 0.0f, 65535, 0});
+  return scan;
+}
+
+// The header PCL expects, the points and labels back bit for bit, and the
+// same bytes for the same input.
+TEST(PcdTest, RoundTripIsExactAndTheHeaderIsPcl07) {
+  const fs::path dir = TempDir("round_trip");
+  const LidarScan scan = Sample();
+  const std::vector<std::uint8_t> labels = {0, 1, 2};
+  WritePcd(dir / "a.pcd", scan, labels);
+  WritePcd(dir / "b.pcd", scan, labels);
+  const std::string bytes = Slurp(dir / "a.pcd");
+  EXPECT_EQ(bytes, Slurp(dir / "b.pcd"));
+  const std::string header =
+      "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
+      "FIELDS x y z intensity t ring return label\nSIZE 4 4 4 4 4 2 1 1\nTYPE F F F F F U U U\n"
+      "COUNT 1 1 1 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary\n";
+  ASSERT_EQ(bytes.substr(0, header.size()), header);
+  EXPECT_EQ(bytes.size(), header.size() + 3 * 24);  // 5 floats + uint16 + 2 uint8 per point
+  const PcdScan back = ReadPcd(dir / "a.pcd");
+  ASSERT_EQ(back.scan.points.size(), 3u);
+  EXPECT_EQ(back.labels, labels);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(std::memcmp(&back.scan.points[i], &scan.points[i], sizeof(LidarPoint)), 0) << i;
+  }
+  EXPECT_FALSE(fs::exists(dir / "a.pcd.tmp"));
+}
+
+// A PCD of other tools: x y z only, other fields and a padding field are skipped.
+TEST(PcdTest, ReadsOtherBinaryLayouts) {
+  const fs::path dir = TempDir("other");
+  std::ofstream out(dir / "x.pcd", std::ios::binary);
+  out << "VERSION .7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+         "POINTS 1\nDATA binary\n";
+  const float xyz[3] = {1.0f, 2.0f, 3.0f};
+  const std::uint32_t rgb = 0xffffff;
+  out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  out.write(reinterpret_cast<const char*>(&rgb), sizeof rgb);
+  out.close();
+  const PcdScan scan = ReadPcd(dir / "x.pcd");
+  ASSERT_EQ(scan.scan.points.size(), 1u);
+  EXPECT_EQ(scan.scan.points[0].z, 3.0f);
+  EXPECT_EQ(scan.scan.points[0].intensity, 0.0f);
+  EXPECT_EQ(scan.labels[0], 0);
+}
+
+TEST(PcdTest, TruncatedAndAsciiFilesAreRejectedWithTheRule) {
+  const fs::path dir = TempDir("bad");
+  WritePcd(dir / "t.pcd", Sample(), {0, 0, 0});
+  const std::string bytes = Slurp(dir / "t.pcd");
+  std::ofstream(dir / "cut.pcd", std::ios::binary) << bytes.substr(0, bytes.size() - 10);
+  try {
+    ReadPcd(dir / "cut.pcd");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.pcd: POINTS = 3: the file holds 2 complete points"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(dir / "ascii.pcd") << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  try {
+    ReadPcd(dir / "ascii.pcd");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("DATA = ascii: only binary PCD is read"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(WritePcd(dir / "n.pcd", Sample(), {0}), RunError);
+}
+
+}  // namespace
+}  // namespace gauntlet::reports

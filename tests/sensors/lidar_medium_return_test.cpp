@@ -1,0 +1,307 @@
+// Tests for sensors/lidar/src/medium_return.cpp.
+//
+// Reference is checked against closed forms and a brute-force double sum
+// written here; Evaluate (the table and the running-sum path) against
+// Reference; and the physics against hand computation. Notation as in
+// medium_return.h: L = cτ_H = 5.9958 m, β = 0.046 α / ln 20,
+// f(r) = β ξ(r) T²(r) / r², P(R) = ∫_{R-L}^{R} f(r) sin²(π (R - r)/L) dr,
+// strength = π max_{R <= R0} P, range = R* - L/2.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gauntlet/sensors/medium.h"
+#include "medium_return.h"
+
+namespace gauntlet::sensors::lidar_internal {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kPulseLength = 299'792'458.0 * 20e-9;  // L = cτ_H, m
+constexpr double kBetaPerAlpha = 0.046 / 2.995732273553991;
+
+using Segments = std::vector<AlphaSegment>;
+
+// One model for the whole suite (its table takes a few ms to build).
+const MediumReturnModel& Model() {
+  static const MediumReturnModel model;
+  return model;
+}
+
+// Brute force, independent of medium_return.cpp: midpoint sums on a 1 mm
+// grid r_i = (i + ½) h with T² from the running optical depth, and
+// P(R_m) = h Σ f_i sin²(π (R_m - r_i) / L) at every node R_m = m h <= R0.
+// Segment edges must lie on the 1 mm grid (then the midpoint rule sees no
+// jump inside a cell); its error is then ~h² f''/24f per cell, and taking R
+// on nodes 1 mm apart costs at most ½ P''/P (h/2)² ≈ 1e-7 of the maximum.
+SoftReturn BruteForce(const Segments& segments, double hard_range_m) {
+  constexpr double h = 1e-3;
+  const int cells = static_cast<int>(std::lround(hard_range_m / h));
+  const int window = static_cast<int>(kPulseLength / h) + 1;
+  std::vector<double> f(static_cast<std::size_t>(cells), 0.0);
+  double depth = 0.0;  // ∫_0^{r_i - h/2} α
+  for (int i = 0; i < cells; ++i) {
+    const double r = (i + 0.5) * h;
+    double alpha = 0.0;
+    for (const AlphaSegment& s : segments) {
+      if (s.s0 <= r && r < s.s1) alpha = s.alpha;
+    }
+    const double xi = std::clamp((r - 0.9) / 0.1, 0.0, 1.0);
+    f[static_cast<std::size_t>(i)] =
+        kBetaPerAlpha * alpha * xi * std::exp(-2.0 * (depth + 0.5 * alpha * h)) / (r * r);
+    depth += alpha * h;
+  }
+  std::vector<double> kernel(static_cast<std::size_t>(window));
+  for (int d = 0; d < window; ++d) {
+    const double u = (d + 0.5) * h;  // R_m - r_i for i = m - 1 - d
+    const double s = u < kPulseLength ? std::sin(kPi * u / kPulseLength) : 0.0;
+    kernel[static_cast<std::size_t>(d)] = s * s;
+  }
+  double best = 0.0, best_range = 0.0;
+  for (int m = 1; m <= cells; ++m) {
+    double p = 0.0;
+    for (int d = 0; d < window && m - 1 - d >= 0; ++d) {
+      p += f[static_cast<std::size_t>(m - 1 - d)] * kernel[static_cast<std::size_t>(d)];
+    }
+    p *= h;
+    if (p > best) best = p, best_range = m * h;
+  }
+  return {std::max(0.0, best_range - 0.5 * kPulseLength), kPi * best};  // floored as documented
+}
+
+// ------------------------------------------------------------ (a) Reference
+
+TEST(MediumReturnTest, ThinSheetReturnsItsIntegralAtItsOwnRange) {
+  // A sheet [10, 10.01] m of α = 1 with clear air in front (T² = 1 there):
+  // max_R ∫ f sin² = ∫ f · (1 - O((π w / L)²)) = ∫ f (1 - 3e-5) at
+  // R* = 10.005 + L/2, and ∫ f = β (1 - e^{-2αw}) / (2α) / r² with r² taken
+  // at the centre (the 1/r² curvature and the e^{-2αu} weighting move it by
+  // < 1e-5). So strength = π β (1 - e^{-0.02}) / 2 / 10.005² within 1e-4
+  // relative, and the sheet reads 10.005 within its half width, 5 mm.
+  const Segments sheet{{10.0, 10.01, 1.0}};
+  const double expected =
+      kPi * kBetaPerAlpha * (1.0 - std::exp(-0.02)) / 2.0 / (10.005 * 10.005);
+  for (const SoftReturn& soft : {Model().Reference(sheet, 50.0), Model().Evaluate(sheet, 50.0)}) {
+    EXPECT_NEAR(soft.strength, expected, 1e-4 * expected);
+    EXPECT_NEAR(soft.range_m, 10.005, 0.005);
+  }
+}
+
+TEST(MediumReturnTest, SlabFillingThePulseHasTheSinSquaredIntegral) {
+  // A slab thick against L with tiny α, far away: ∫_0^L sin²(π u / L) du
+  // = L/2, so a window inside the slab gives P ≈ β L / (2 R²) (slab
+  // [900, 1100] m, α = 1e-6: 1/r² varies ±0.7 % over the window and
+  // T² = e^{-2e-4}, so within 1 %). The peak is where the window has just
+  // entered: at R = 900 + L - ε the window lacks ∫_{L-ε}^{L} sin² ≈
+  // (π/L)² ε³/3 while 1/R² falls by 2ε/R, which balance at
+  // ε = √(L³ / (π² R)) = 0.156 m.
+  const Segments slab{{900.0, 1100.0, 1e-6}};
+  const SoftReturn soft = Model().Reference(slab, 1100.0);
+  const double r_peak = soft.range_m + 0.5 * kPulseLength;
+  EXPECT_NEAR(soft.strength, kPi * kBetaPerAlpha * 1e-6 * kPulseLength / 2.0 / (r_peak * r_peak),
+              0.01 * soft.strength);
+  const double epsilon = std::sqrt(std::pow(kPulseLength, 3) / (kPi * kPi * 903.0));
+  EXPECT_NEAR(r_peak, 900.0 + kPulseLength - epsilon, 0.02);
+}
+
+TEST(MediumReturnTest, ReferenceMatchesABruteForceDoubleSum) {
+  // A profile with a near-sensor haze, a dense layer and a far smoke bank
+  // (edges on the 1 mm grid). The brute force is good to ~1e-6 (see
+  // BruteForce); Reference (Simpson, 2 mm steps) to better, so 1e-4
+  // relative and 2 mm (the brute force's R step and Reference's fine scan).
+  const Segments profile{{0.5, 3.0, 0.3}, {3.0, 3.4, 2.0}, {6.0, 9.0, 0.8}};
+  const SoftReturn brute = BruteForce(profile, 30.0);
+  const SoftReturn reference = Model().Reference(profile, 30.0);
+  EXPECT_NEAR(reference.strength, brute.strength, 1e-4 * brute.strength);
+  EXPECT_NEAR(reference.range_m, brute.range_m, 0.002);
+  // And with the hard target inside the near haze, where the maximum sits
+  // on the boundary R = R0 (2.5 m, so the range reads R0 - L/2 < 0 -> 0).
+  const SoftReturn brute_near = BruteForce(profile, 2.5);
+  const SoftReturn reference_near = Model().Reference(profile, 2.5);
+  EXPECT_NEAR(reference_near.strength, brute_near.strength, 1e-4 * brute_near.strength);
+  EXPECT_NEAR(reference_near.range_m, brute_near.range_m, 0.002);
+}
+
+// ------------------------------------------------------------ (b) the table
+
+// The table interpolates ln J bilinearly in u = ln α (Δu = 0.103) and
+// v = ln(R0 - 0.9 m) (Δv ≈ 0.063, ≈ 0.25 m in R0 near the peak at 4-5 m).
+// The error bound Δ²/8 · |∂² ln J| is ≤ 0.1 % in u and ≤ 0.6 % in v where
+// ln J bends most (the peak, ∂²/∂R² ln P ≈ -(2π/L)² ≈ -1.1/m²); measured
+// ≤ 0.25 % over this grid. Range: where the maximum moves from R0 to the
+// peak, R*(R0) has a kink of slope 1 and linear interpolation errs by at
+// most a quarter column, ≈ 0.06 m; measured ≤ 0.03 m. Tolerances: 1 % and
+// 0.1 m.
+TEST(MediumReturnTest, TableMatchesReferenceOverAlphaAndRange) {
+  for (const double alpha : {0.005, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 5.0}) {
+    for (const double r0 : {1.0, 1.5, 2.0, 3.0, 4.0, 4.5, 5.0, 8.0, 20.0, 50.0, 150.0}) {
+      const Segments fog{{0.0, r0, alpha}};
+      const SoftReturn table = Model().Evaluate(fog, r0);
+      const SoftReturn reference = Model().Reference(fog, r0);
+      EXPECT_NEAR(table.strength, reference.strength, 0.01 * reference.strength)
+          << "alpha " << alpha << " R0 " << r0;
+      EXPECT_NEAR(table.range_m, reference.range_m, 0.1) << "alpha " << alpha << " R0 " << r0;
+    }
+  }
+}
+
+TEST(MediumReturnTest, TableScalesAStartInsideTheOverlapGap) {
+  // A fog starting at s0 = 0.5 m (< 0.9 m, no return from there) is the
+  // homogeneous fog with T² larger by e^{2α s0}; the medium ending at 60 m,
+  // beyond every peak, changes nothing either. Same tolerances as above.
+  for (const double alpha : {0.02, 1.0}) {
+    const Segments fog{{0.5, 60.0, alpha}};
+    const SoftReturn table = Model().Evaluate(fog, 100.0);
+    const SoftReturn reference = Model().Reference(fog, 100.0);
+    EXPECT_NEAR(table.strength, reference.strength, 0.01 * reference.strength) << alpha;
+    EXPECT_NEAR(table.range_m, reference.range_m, 0.1) << alpha;
+  }
+}
+
+// ------------------------------------------------------------ (c) general path
+
+// The running sums integrate 0.2 m cells with second-order closed forms
+// (medium_return.cpp, Eq. (2)) and find the maximum between nodes with a
+// parabola. For the profiles below the error against Reference was measured
+// ≤ 1.3e-4 in strength and ≤ 1.3 mm in range: tolerances 2e-3 and 0.01 m.
+// Over random profiles (the last test) it reached 7e-4 and 0.07 m where a
+// flat-topped maximum sits on a kink of P'' (a segment edge crossing the
+// window's end): there the parabola errs by ~h² ΔP''/8, and the range of a
+// flat maximum is ill-defined by nature (δR ≈ √(2 δP / |P''|)).
+constexpr double kGeneralStrength = 2e-3;
+constexpr double kGeneralRange = 0.01;
+
+void ExpectGeneralMatchesReference(const Segments& segments, double r0) {
+  const SoftReturn general = Model().Evaluate(segments, r0);
+  const SoftReturn reference = Model().Reference(segments, r0);
+  ASSERT_GT(reference.strength, 0.0);
+  EXPECT_NEAR(general.strength, reference.strength, kGeneralStrength * reference.strength)
+      << "R0 " << r0;
+  EXPECT_NEAR(general.range_m, reference.range_m, kGeneralRange) << "R0 " << r0;
+}
+
+TEST(MediumReturnTest, GeneralPathMatchesReferenceForASmokeBoxAhead) {
+  // Box [5, 8] m of α = 1: the target behind it, inside it, and at its near
+  // edge + 1 m.
+  for (const double r0 : {30.0, 10.0, 7.0, 6.0}) ExpectGeneralMatchesReference({{5.0, 8.0, 1.0}}, r0);
+}
+
+TEST(MediumReturnTest, GeneralPathMatchesReferenceForSeveralSegments) {
+  ExpectGeneralMatchesReference({{2.0, 4.0, 0.5}, {6.0, 7.0, 2.0}}, 30.0);
+  // Fog everywhere with a smoke box in it (as Segments returns it), and a
+  // far bank beyond a long clear stretch (the sweep jumps the gap).
+  ExpectGeneralMatchesReference({{0.0, 5.0, 0.05}, {5.0, 8.0, 1.05}, {8.0, 60.0, 0.05}}, 60.0);
+  ExpectGeneralMatchesReference({{3.0, 100.0, 0.05}}, 100.0);
+  ExpectGeneralMatchesReference({{1.5, 2.0, 0.2}, {40.0, 45.0, 3.0}}, 80.0);
+}
+
+TEST(MediumReturnTest, GeneralPathAgreesWithTheTable) {
+  // The same homogeneous fog, split in two segments so that Evaluate takes
+  // the running sums: both paths within their tolerances of each other.
+  for (const double alpha : {0.01, 0.2, 3.0}) {
+    const SoftReturn table = Model().Evaluate({{0.0, 80.0, alpha}}, 80.0);
+    const SoftReturn general = Model().Evaluate({{0.0, 20.0, alpha}, {20.0, 80.0, alpha}}, 80.0);
+    EXPECT_NEAR(general.strength, table.strength, (0.01 + kGeneralStrength) * table.strength)
+        << alpha;
+    EXPECT_NEAR(general.range_m, table.range_m, 0.1 + kGeneralRange) << alpha;
+  }
+}
+
+TEST(MediumReturnTest, RandomProfilesMatchReference) {
+  // 200 profiles of 1-4 segments, α log-uniform in [0.005, 5] 1/m, lengths
+  // 0.05-30 m, gaps up to 10 m, R0 in [1, 100] m; uniform draws from the raw
+  // mt19937 stream (its output is specified, unlike the distributions').
+  // Tolerances from the sweep described above: 3e-3 and 0.1 m on the
+  // running sums, the table's 1 % on single fogs from the sensor.
+  std::mt19937 rng(3);
+  const auto uniform = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+  for (int trial = 0; trial < 200; ++trial) {
+    const int count = 1 + static_cast<int>(uniform() * 4.0);
+    Segments profile;
+    double s = uniform() < 0.3 ? 0.0 : 20.0 * uniform();
+    for (int k = 0; k < count; ++k) {
+      const double length = 0.05 + 30.0 * uniform() * uniform();
+      profile.push_back({s, s + length, 0.005 * std::pow(1000.0, uniform())});
+      s += length + (uniform() < 0.5 ? 0.0 : 10.0 * uniform());
+    }
+    const double r0 = 1.0 + 99.0 * uniform();
+    const SoftReturn reference = Model().Reference(profile, r0);
+    const SoftReturn soft = Model().Evaluate(profile, r0);
+    const bool table = profile.size() == 1 && profile[0].s0 <= 0.9;
+    EXPECT_NEAR(soft.strength, reference.strength,
+                (table ? 0.01 : 3e-3) * reference.strength) << "trial " << trial;
+    EXPECT_NEAR(soft.range_m, reference.range_m, 0.1) << "trial " << trial;
+  }
+}
+
+TEST(MediumReturnTest, ShorterPulseShortensTheWindow) {
+  // τ_H = 10 ns: L = 2.998 m. A thin sheet still reads its own range and
+  // its integral (the result does not depend on L; see the thin-sheet test).
+  MediumReturnParams params;
+  params.pulse_half_power_width_s = 10e-9;
+  const MediumReturnModel model(params);
+  const Segments sheet{{10.0, 10.01, 1.0}};
+  const double expected =
+      kPi * kBetaPerAlpha * (1.0 - std::exp(-0.02)) / 2.0 / (10.005 * 10.005);
+  const SoftReturn soft = model.Evaluate(sheet, 50.0);
+  EXPECT_NEAR(soft.strength, expected, 1e-4 * expected);
+  EXPECT_NEAR(soft.range_m, 10.005, 0.005);
+}
+
+// ------------------------------------------------------------ (d) physics
+
+TEST(MediumReturnTest, DenseSmokePeaksBetweenOneAndTwoMetres) {
+  // α = 2/m: f ∝ ξ e^{-4r}/r² lives in [0.9, ~1.5] m, mean ≈ 1.1 m, so the
+  // peak of the 6 m pulse response is at R* ≈ 1.1 + L/2 and reads ≈ 1.1 m
+  // (a 5 cm quadrature by hand: R* = 4.10 m, range 1.10 m, strength 4.14e-4).
+  const SoftReturn soft = Model().Evaluate({{0.0, 30.0, 2.0}}, 30.0);
+  EXPECT_GT(soft.range_m, 1.0);
+  EXPECT_LT(soft.range_m, 2.0);
+  EXPECT_NEAR(soft.strength, 4.14e-4, 0.01 * 4.14e-4);
+}
+
+TEST(MediumReturnTest, ThinFogHidesBehindANearTargetButBeatsAFarOne) {
+  // ρ = 0.5 at normal incidence; hard strength ρ e^{-2αR0} / R0².
+  // α = 0.01, R0 = 5 m: hard = 0.02 e^{-0.1} = 1.810e-2. Soft: T² ≈ 1, so
+  // π β ∫ ξ/r² sin² ≈ π · 1.5355e-4 · 0.673 = 3.25e-4 (5 cm quadrature by
+  // hand, peak at R* = 4.70 m): the target wins by 50×.
+  const double hard_near = 0.5 * std::exp(-2.0 * 0.01 * 5.0) / 25.0;
+  const SoftReturn near = Model().Evaluate({{0.0, 5.0, 0.01}}, 5.0);
+  EXPECT_NEAR(near.strength, 3.25e-4, 0.01 * 3.25e-4);
+  EXPECT_LT(near.strength, hard_near);
+  // α = 0.06, R0 = 40 m: hard = 0.5 e^{-4.8} / 1600 = 2.572e-6; soft
+  // ≈ π · 9.213e-4 · 0.572 = 1.656e-3: the fog wins by 600×.
+  const double hard_far = 0.5 * std::exp(-2.0 * 0.06 * 40.0) / 1600.0;
+  const SoftReturn far = Model().Evaluate({{0.0, 40.0, 0.06}}, 40.0);
+  EXPECT_NEAR(far.strength, 1.656e-3, 0.01 * 1.656e-3);
+  EXPECT_GT(far.strength, hard_far);
+}
+
+TEST(MediumReturnTest, ThinFogReturnGrowsWithAlpha) {
+  // β ∝ α and T² ≈ 1 near the peak (e^{-2α·5 m} = 0.99 at α = 1e-3), so
+  // doubling a thin fog's α doubles the soft strength within 1 %.
+  const double s1 = Model().Evaluate({{0.0, 100.0, 1e-3}}, 100.0).strength;
+  const double s2 = Model().Evaluate({{0.0, 100.0, 2e-3}}, 100.0).strength;
+  EXPECT_NEAR(s2 / s1, 2.0, 0.02);
+}
+
+// ------------------------------------------------------------ (e) no medium
+
+TEST(MediumReturnTest, NoMediumMeansNoSoftReturn) {
+  const MediumReturnModel& model = Model();
+  EXPECT_EQ(model.Evaluate({}, 50.0).strength, 0.0);
+  EXPECT_EQ(model.Reference({}, 50.0).strength, 0.0);
+  EXPECT_EQ(model.Evaluate({{0.0, 50.0, 0.0}}, 50.0).strength, 0.0);       // α = 0
+  EXPECT_EQ(model.Evaluate({{5.0, 5.0, 1.0}}, 50.0).strength, 0.0);        // empty
+  EXPECT_EQ(model.Evaluate({{0.0, 0.5, 5.0}}, 50.0).strength, 0.0);        // before overlap
+  EXPECT_EQ(model.Evaluate({{60.0, 70.0, 1.0}}, 50.0).strength, 0.0);      // behind the target
+  EXPECT_EQ(model.Evaluate({{0.0, 50.0, 0.1}}, 0.8).strength, 0.0);        // target in the gap
+  EXPECT_EQ(model.Evaluate({{0.0, 50.0, 0.1}, {50, 60, 0}}, 0.8).strength, 0.0);
+}
+
+}  // namespace
+}  // namespace gauntlet::sensors::lidar_internal

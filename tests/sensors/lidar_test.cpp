@@ -1,0 +1,485 @@
+// Tests for sensors/lidar/src/lidar.cpp (and lidar_config.cpp): the sensor
+// model in closed-form geometry. The sensor sits in calibration_box (inner
+// faces at x = ±5, y = ±3, z = 0 and 3) on a handheld rig whose own geoms it
+// does not see, and is moved by hand-written motion samples, so every
+// expectation is analytic: ranges to the walls, incidence angles, optical
+// depths through a slab of smoke, the Hahner soft-return integral by brute
+// force, the motion distortion of a sensor at known speed.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gauntlet/core/error.h"
+#include "gauntlet/sensors/lidar.h"
+#include "gauntlet/sim/simulation.h"
+
+namespace gauntlet::sensors {
+namespace {
+
+constexpr double kSensorHeight = 1.5;  // m, the sensor's height in the room
+
+// The composed model of the room with a handheld rig (one body, "base").
+const std::string& RoomMjcf() {
+  static const std::string mjcf = [] {
+    sim::SimulationConfig config;
+    config.world = "calibration_box";
+    config.platform = "handheld";
+    config.route = {{Eigen::Vector3d::Zero(), 0.5, 0.0}};
+    return sim::Simulation(config).mjcf();
+  }();
+  return mjcf;
+}
+
+// A config with every surface of reflectivity `rho` and no random terms
+// unless a test asks for them.
+LidarConfig Quiet(const std::string& preset = "os1_64", double rho = 0.5) {
+  LidarConfig c = LidarPreset(preset);
+  c.reflectivity.clear();
+  c.default_reflectivity = rho;
+  c.range_noise_m = 0.0;
+  c.receiver_noise = 0.0;
+  c.medium_range_jitter_m = 0.0;
+  return c;
+}
+
+// Motion samples at 1 kHz over [0, period] of a sensor moving from p0 at
+// velocity v (body axes aligned with W).
+std::vector<LidarMotionSample> Motion(Timestamp period, const Eigen::Vector3d& p0,
+                                      const Eigen::Vector3d& v = Eigen::Vector3d::Zero()) {
+  std::vector<LidarMotionSample> out;
+  for (Timestamp t = 0; t <= period; t += 1'000'000) {
+    LidarMotionSample s;
+    s.t = t;
+    s.X_WB = MakePose(Eigen::Matrix3d::Identity(), p0 + v * ToSeconds(t));
+    out.push_back(s);
+  }
+  return out;
+}
+
+const Eigen::Vector3d kCentre(0.0, 0.0, kSensorHeight);
+
+// Range from p along unit d to the room's inner faces, and the |cos| of the
+// incidence angle there.
+// `axis` is the face's normal axis, `edge` the distance along the ray to
+// the next face (small near an edge of the room, where a ray may see either).
+struct Wall {
+  double range;
+  double cos_incidence;
+  int axis;
+  double edge;
+};
+Wall RoomHit(const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
+  const double lo[3] = {-5.0, -3.0, 0.0}, hi[3] = {5.0, 3.0, 3.0};
+  Wall best{std::numeric_limits<double>::infinity(), 0.0, -1, std::numeric_limits<double>::infinity()};
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) continue;
+    const double t = ((d[a] > 0.0 ? hi[a] : lo[a]) - p[a]) / d[a];
+    if (t <= 0.0) continue;
+    if (t < best.range) {
+      best.edge = best.range - t;
+      best = {t, std::abs(d[a]), a, best.edge};
+    } else {
+      best.edge = std::min(best.edge, t - best.range);
+    }
+  }
+  return best;
+}
+
+Eigen::Vector3d Xyz(const LidarPoint& p) { return {p.x, p.y, p.z}; }
+
+Medium Everywhere(double alpha) {
+  MediumVolume v;
+  v.name = "dust";
+  v.kind = MediumKind::kDust;  // α independent of wavelength: α_905 = α_550
+  v.shape = VolumeShape::kEverywhere;
+  v.alpha_550_per_m = alpha;
+  v.from = 0;
+  v.to = FromSeconds(100.0);
+  return Medium({v});
+}
+
+// ---------------------------------------------------------------- geometry
+
+// From the centre every return lies on a wall: range error within the range
+// noise (σ = 0.015 m: mean within 4σ/√n, sample σ within 5 %), every ray
+// returns (the nearest wall is 1.5 m away, intensities far above threshold).
+TEST(LidarTest, RangesFromTheCentreMatchTheWalls) {
+  LidarConfig config = Quiet();
+  config.range_noise_m = 0.015;
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 1);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Medium(), {});
+  ASSERT_EQ(scan.scan.points.size(), static_cast<std::size_t>(config.RaysPerScan()));
+  double sum = 0.0, sum2 = 0.0;
+  for (std::size_t i = 0; i < scan.scan.points.size(); ++i) {
+    ASSERT_EQ(scan.labels[i], ReturnLabel::kHardTarget);
+    const Eigen::Vector3d p = Xyz(scan.scan.points[i]);
+    const double e = p.norm() - RoomHit(kCentre, p.normalized()).range;
+    sum += e;
+    sum2 += e * e;
+  }
+  const double n = static_cast<double>(scan.scan.points.size());
+  EXPECT_NEAR(sum / n, 0.0, 4.0 * 0.015 / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.015, 0.05 * 0.015);
+  EXPECT_EQ(scan.stats.hard_returns, scan.stats.rays);
+}
+
+// The scan pattern: ring = beam index at its elevation, azimuth turning
+// clockwise from the rear, t growing by one column period per column.
+TEST(LidarTest, SpinningPatternOrderAndTiming) {
+  const LidarConfig config = Quiet("vlp16");
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 1);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Medium(), {});
+  ASSERT_EQ(scan.scan.points.size(), 16u * 1800u);
+  const double column_s = 0.1 / 1800.0;
+  for (const std::size_t i : {0ul, 17ul, 450ul * 16 + 3, 1799ul * 16 + 15}) {
+    const LidarPoint& p = scan.scan.points[i];
+    const std::size_t column = i / 16, beam = i % 16;
+    EXPECT_EQ(p.ring, beam);
+    EXPECT_NEAR(p.t, column * column_s + beam * 2.304e-6, 1e-7);
+    const Eigen::Vector3d d = Xyz(p).normalized();
+    EXPECT_NEAR(std::asin(d.z()) * 180.0 / std::numbers::pi, -15.0 + 2.0 * static_cast<double>(beam), 1e-4);
+    const double az = std::atan2(d.y(), d.x()) * 180.0 / std::numbers::pi;
+    const double expected = 180.0 - 360.0 * static_cast<double>(column) / 1800.0;
+    EXPECT_NEAR(std::remainder(az - expected, 360.0), 0.0, 1e-4);
+  }
+}
+
+// A sensor moving at v along x sees the east wall (x = 5) at 5 - x(t) for a
+// ray fired at t: points in the sensor frame of their fire time carry that
+// distortion exactly (float coordinates: 1e-4 m).
+TEST(LidarTest, MotionDistortionIsExact) {
+  const LidarConfig config = Quiet();
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 1);
+  const Eigen::Vector3d v(2.0, 0.0, 0.0);
+  const Eigen::Vector3d p0(-1.0, 0.0, kSensorHeight);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), p0, v), Medium(), {});
+  int checked = 0;
+  for (const LidarPoint& p : scan.scan.points) {
+    const Eigen::Vector3d origin = p0 + v * p.t;
+    const Wall wall = RoomHit(origin, Xyz(p).normalized());
+    EXPECT_NEAR(Xyz(p).norm(), wall.range, 1e-4);
+    if (std::abs(p.x - (5.0 - origin.x())) < 1e-3) ++checked;  // on the east wall
+  }
+  EXPECT_GT(checked, 1000);  // the east wall is in view
+  // The same ray of the first and last columns differs by v·Δt along x.
+  const LidarPoint& first = scan.scan.points[0];
+  EXPECT_NEAR(first.t, 0.0, 1e-9);
+}
+
+// ---------------------------------------------------------------- medium
+
+// Φ, the standard normal CDF.
+double Phi(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+// In a homogeneous medium a hard return at range r with incidence θ is
+// detected with P_d = Φ((K ρ cosθ e^{-2αr} / r² - threshold) / σ): the count
+// of hard returns matches Σ P_d within 4 standard deviations (Σ P(1 - P)).
+TEST(LidarTest, HardReturnFractionMatchesDetectionProbability) {
+  LidarConfig config = Quiet();
+  config.receiver_noise = 1.0;
+  config.return_mode = ReturnMode::kDual;  // hard returns counted whatever the medium returns
+  const double alpha = 0.86, rho = config.default_reflectivity;
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 3);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Everywhere(alpha), {});
+  // Directions of the pattern from a clear-air scan (every ray returns there).
+  Lidar clear(Quiet(), RoomMjcf(), "base", Pose::Identity(), 3);
+  const LabeledScan reference = clear.Scan(0, 0, Motion(clear.period(), kCentre), Medium(), {});
+  double expected = 0.0, variance = 0.0;
+  for (const LidarPoint& p : reference.scan.points) {
+    const Wall wall = RoomHit(kCentre, Xyz(p).normalized());
+    const double i = config.intensity_scale * rho * wall.cos_incidence / (wall.range * wall.range) *
+                     std::exp(-2.0 * alpha * wall.range);
+    const double pd = Phi((i - config.detection_threshold) / config.receiver_noise);
+    expected += pd;
+    variance += pd * (1.0 - pd);
+  }
+  const auto hard = static_cast<double>(std::count(scan.labels.begin(), scan.labels.end(), ReturnLabel::kHardTarget));
+  EXPECT_GT(variance, 100.0);  // the scan spans the detection edge
+  EXPECT_NEAR(hard, expected, 4.0 * std::sqrt(variance));
+  EXPECT_EQ(scan.stats.hard_returns, static_cast<std::int64_t>(hard));
+}
+
+// The soft return of a homogeneous medium around the sensor, by brute force
+// of DESIGN §3 (Hahner et al.): P(R) = ∫ β ξ(r) e^{-2αr} / r² sin²(π(R - r)/cτ)
+// dr over [R - cτ, R], with intensity K π max P. The echo of a hard target
+// at R0 peaks at R0 + cτ/2, and a receiver calibrated on hard targets reads
+// R0: the medium return is read at the maximising R less cτ/2. Steps of
+// 1 mm for r and R.
+struct Peak {
+  double range;
+  double strength;
+};
+Peak SoftPeak(double alpha) {
+  const double L = 299792458.0 * 20e-9;
+  const double beta = 0.046 * alpha / std::log(20.0);
+  Peak best{0.0, 0.0};
+  for (double R = 0.9; R < 12.0; R += 1e-3) {
+    double sum = 0.0;
+    for (double r = std::max(0.9, R - L); r < R; r += 1e-3) {
+      const double xi = std::clamp((r - 0.9) / 0.1, 0.0, 1.0);
+      const double w = std::sin(std::numbers::pi * (R - r) / L);
+      sum += beta * xi * std::exp(-2.0 * alpha * r) / (r * r) * w * w * 1e-3;
+    }
+    if (sum > best.strength) best = {R, sum};
+  }
+  best.range -= 0.5 * L;
+  best.strength *= std::numbers::pi;
+  return best;
+}
+
+// Dense smoke (α = 2/m): few hard returns, a shell of medium returns at the
+// predicted range (table interpolation: 0.05 m) and intensity (5 %; the
+// intensity is quantised to integers, so ±0.5 more).
+TEST(LidarTest, SoftReturnsAppearAtThePredictedRange) {
+  LidarConfig config = Quiet();
+  const double alpha = 2.0;
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 5);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Everywhere(alpha), {});
+  const Peak peak = SoftPeak(alpha);
+  ASSERT_GT(peak.range, 1.0);
+  ASSERT_LT(peak.range, 2.0);
+  const double intensity = config.intensity_scale * peak.strength;
+  int medium = 0;
+  for (std::size_t i = 0; i < scan.scan.points.size(); ++i) {
+    if (scan.labels[i] != ReturnLabel::kMedium) continue;
+    ++medium;
+    EXPECT_NEAR(Xyz(scan.scan.points[i]).norm(), peak.range, 0.05);
+    EXPECT_NEAR(scan.scan.points[i].intensity, intensity, 0.05 * intensity + 0.5);
+  }
+  // Walls 1.5-6 m away return K ρ cosθ e^{-4r}/r² < 12500 e^{-6}/2.25 = 13.8
+  // at best, below the soft return's ~K π max P: medium returns dominate.
+  EXPECT_GT(medium, config.RaysPerScan() * 9 / 10);
+  EXPECT_LT(scan.stats.hard_returns, config.RaysPerScan() / 10);
+}
+
+// A smoke slab over x in [2, 4] (all y, z): rays that cross it reach the
+// east wall with intensity × exp(-2 α L), L = 2 / |d_x|; rays that do not
+// cross it are untouched (exactly the clear-air intensity). Intensities are
+// quantised to integers: ±1.
+TEST(LidarTest, OnlyRaysThroughSmokeAreAttenuated) {
+  LidarConfig config = Quiet();
+  config.intensity_scale = 12000.0;  // east-wall intensities up to 240: no clipping
+  config.return_mode = ReturnMode::kDual;
+  const double alpha = 0.3;
+  MediumVolume slab;
+  slab.name = "slab";
+  slab.kind = MediumKind::kDust;
+  slab.shape = VolumeShape::kBox;
+  slab.center_W = {3.0, 0.0, 1.5};
+  slab.half_extents_m = {1.0, 10.0, 10.0};
+  slab.alpha_550_per_m = alpha;
+  slab.to = FromSeconds(10.0);
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 2);
+  const auto motion = Motion(lidar.period(), kCentre);
+  const LabeledScan clear = lidar.Scan(0, 0, motion, Medium(), {});
+  const LabeledScan smoke = lidar.Scan(0, 0, motion, Medium({slab}), {});
+  // Hard returns of the smoky scan by ray: (time, ring) identifies the ray.
+  std::size_t j = 0;
+  int crossed = 0, untouched = 0;
+  for (const LidarPoint& c : clear.scan.points) {
+    while (j < smoke.scan.points.size() &&
+           (smoke.scan.points[j].t < c.t ||
+            (smoke.scan.points[j].t == c.t && smoke.scan.points[j].ring < c.ring) ||
+            smoke.labels[j] != ReturnLabel::kHardTarget)) {
+      ++j;
+    }
+    ASSERT_LT(j, smoke.scan.points.size());
+    const LidarPoint& s = smoke.scan.points[j];
+    ASSERT_EQ(s.t, c.t);
+    ASSERT_EQ(s.ring, c.ring);
+    const Eigen::Vector3d d = Xyz(c).normalized();
+    if (c.x > 4.5) {  // on the east wall: crossed the slab
+      const double expected = std::round(c.intensity) * std::exp(-2.0 * alpha * 2.0 / d.x());
+      EXPECT_NEAR(s.intensity, expected, 1.0);
+      ++crossed;
+    } else if (c.x < 1.9) {
+      EXPECT_EQ(s.intensity, c.intensity);
+      ++untouched;
+    }
+  }
+  EXPECT_GT(crossed, 1000);
+  EXPECT_GT(untouched, 10000);
+}
+
+// ---------------------------------------------------------------- occlusion
+
+// A cover over the left quarter (azimuth 45.2-135.2°): beyond the minimum range
+// the rays there return at the cover (label 2), nearer they return nothing;
+// dirt scales intensities by the square of its transmission; a blackout
+// leaves nothing; dropouts remove the expected fraction (4σ binomial).
+TEST(LidarTest, SensorSideOcclusion) {
+  LidarConfig config = Quiet();
+  config.intensity_scale = 12000.0;
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 4);
+  const auto motion = Motion(lidar.period(), kCentre);
+  const LabeledScan clear = lidar.Scan(0, 0, motion, Medium(), {});
+  // Bounds between two columns (every 360/1024°), so no ray lies on an edge.
+  const LidarSector left{45.2, 135.2, -90.0, 90.0};
+  const auto in_left = [&](const LidarPoint& p) {
+    const double az = std::atan2(p.y, p.x) * 180.0 / std::numbers::pi;
+    return az >= 45.2 && az <= 135.2;
+  };
+  const auto in_left_count = std::count_if(clear.scan.points.begin(), clear.scan.points.end(), in_left);
+  ASSERT_GT(in_left_count, 10000);
+
+  LidarOcclusion near_cover;
+  near_cover.covers.push_back({left, 0.2, 0.8});  // inside the 0.5 m minimum range
+  const LabeledScan a = lidar.Scan(0, 0, motion, Medium(), near_cover);
+  EXPECT_EQ(static_cast<std::int64_t>(a.scan.points.size()),
+            static_cast<std::int64_t>(clear.scan.points.size()) - in_left_count);
+  EXPECT_TRUE(std::none_of(a.scan.points.begin(), a.scan.points.end(), in_left));
+
+  LidarOcclusion far_cover;
+  far_cover.covers.push_back({left, 0.8, 0.8});
+  const LabeledScan b = lidar.Scan(0, 0, motion, Medium(), far_cover);
+  EXPECT_EQ(b.stats.cover_returns, in_left_count);
+  for (std::size_t i = 0; i < b.scan.points.size(); ++i) {
+    if (b.labels[i] == ReturnLabel::kSensorCover) {
+      EXPECT_NEAR(Xyz(b.scan.points[i]).norm(), 0.8, 1e-5);
+    }
+  }
+
+  LidarOcclusion dirt;
+  dirt.dirt.push_back({left, 0.5});
+  const LabeledScan c = lidar.Scan(0, 0, motion, Medium(), dirt);
+  ASSERT_EQ(c.scan.points.size(), clear.scan.points.size());
+  for (std::size_t i = 0; i < c.scan.points.size(); ++i) {
+    if (clear.scan.points[i].intensity >= 255.0f) continue;  // clipped: the true value is unknown
+    const double expected = in_left(clear.scan.points[i]) ? 0.25 * clear.scan.points[i].intensity
+                                                          : clear.scan.points[i].intensity;
+    EXPECT_NEAR(c.scan.points[i].intensity, expected, 1.0)
+        << clear.scan.points[i].x << " " << clear.scan.points[i].y << " " << clear.scan.points[i].z;
+  }
+
+  LidarOcclusion blackout;
+  blackout.dropout_probability = 1.0;
+  EXPECT_TRUE(lidar.Scan(0, 0, motion, Medium(), blackout).scan.points.empty());
+
+  LidarOcclusion dropouts;
+  dropouts.dropout_probability = 0.3;
+  const auto kept = static_cast<double>(lidar.Scan(0, 0, motion, Medium(), dropouts).scan.points.size());
+  const double n = static_cast<double>(clear.scan.points.size());
+  EXPECT_NEAR(kept, 0.7 * n, 4.0 * std::sqrt(n * 0.3 * 0.7));
+}
+
+// Wrapping sectors: from 135° counter-clockwise to -135° is the rear quarter.
+TEST(LidarTest, SectorsWrapAroundTheRear) {
+  const LidarSector rear{135.0, -135.0, -10.0, 10.0};
+  EXPECT_TRUE(rear.Contains(180.0, 0.0));
+  EXPECT_TRUE(rear.Contains(-170.0, 0.0));
+  EXPECT_FALSE(rear.Contains(0.0, 0.0));
+  EXPECT_FALSE(rear.Contains(180.0, 20.0));
+  EXPECT_TRUE(LidarSector{}.Contains(0.0, 0.0));
+}
+
+// ---------------------------------------------------------------- determinism
+
+bool SamePoints(const LidarScan& a, const LidarScan& b) {
+  if (a.points.size() != b.points.size()) return false;
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    const LidarPoint &p = a.points[i], &q = b.points[i];
+    if (p.x != q.x || p.y != q.y || p.z != q.z || p.intensity != q.intensity || p.t != q.t ||
+        p.ring != q.ring || p.return_index != q.return_index) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// With every random term on, in smoke and moving: 1 and 2 threads give the
+// same points; another seed gives others.
+TEST(LidarTest, OutputDoesNotDependOnThreads) {
+  LidarConfig config = LidarPreset("os1_64");
+  config.dropout_probability = 0.05;
+  config.return_mode = ReturnMode::kDual;
+  const auto motion = Motion(PeriodFromRate(config.rate_hz), {-1.0, 0.5, 1.2}, {1.5, 0.3, 0.0});
+  Lidar one(config, RoomMjcf(), "base", Pose::Identity(), 9, 1);
+  Lidar two(config, RoomMjcf(), "base", Pose::Identity(), 9, 2);
+  Lidar other(config, RoomMjcf(), "base", Pose::Identity(), 10, 2);
+  const Medium medium = Everywhere(0.4);
+  const LabeledScan a = one.Scan(3, 0, motion, medium, {});
+  const LabeledScan b = two.Scan(3, 0, motion, medium, {});
+  EXPECT_TRUE(SamePoints(a.scan, b.scan));
+  EXPECT_EQ(a.labels, b.labels);
+  EXPECT_FALSE(SamePoints(a.scan, other.Scan(3, 0, motion, medium, {}).scan));
+}
+
+// The rosette stays inside its 38.4° cone and does not repeat from one scan
+// to the next.
+TEST(LidarTest, RosetteCoversItsConeWithoutRepeating) {
+  const LidarConfig config = Quiet("livox_rosette");
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 1);
+  const Timestamp period = lidar.period();
+  std::vector<LidarMotionSample> motion = Motion(2 * period, kCentre);
+  const LabeledScan a = lidar.Scan(0, 0, motion, Medium(), {});
+  const LabeledScan b = lidar.Scan(1, period, motion, Medium(), {});
+  ASSERT_EQ(a.scan.points.size(), 10000u);
+  double max_off_axis = 0.0;
+  for (const LidarPoint& p : a.scan.points) {
+    max_off_axis = std::max(max_off_axis, std::acos(Xyz(p).normalized().x()) * 180.0 / std::numbers::pi);
+  }
+  EXPECT_LE(max_off_axis, 19.2 + 1e-6);
+  EXPECT_GT(max_off_axis, 18.0);
+  EXPECT_FALSE(SamePoints(a.scan, b.scan));
+}
+
+// ---------------------------------------------------------------- config
+
+TEST(LidarConfigTest, PresetsAreValidAndUnknownNamesListTheValidOnes) {
+  for (const auto& name : LidarPresetNames()) EXPECT_NO_THROW(LidarPreset(name).Validate());
+  EXPECT_EQ(LidarPreset("os1_64").RaysPerScan(), 64 * 1024);
+  EXPECT_EQ(LidarPreset("vlp16").RaysPerScan(), 16 * 1800);
+  try {
+    LidarPreset("hdl64");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hdl64: unknown; valid: livox_rosette, os1_128, os1_64, vlp16"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LidarConfigTest, ValidateNamesFieldValueAndRule) {
+  LidarConfig c = LidarPreset("os1_64");
+  c.max_range_m = 0.2;
+  try {
+    c.Validate({"s.yaml", 4, 3}, "sensors.lidar");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "s.yaml:4:3: sensors.lidar.max_range_m = 0.2: must be > min_range_m (0.5)");
+  }
+  c = LidarPreset("vlp16");
+  c.beam_fire_interval_s = 1e-4;
+  EXPECT_THROW(c.Validate(), InputError);
+}
+
+// Reflectivity by the longest known suffix of the material name.
+TEST(LidarConfigTest, ReflectivityComesFromMaterialNames) {
+  LidarConfig config = Quiet();
+  config.reflectivity = {{"target", 0.9}, {"concrete", 0.2}};
+  config.default_reflectivity = 0.1;
+  config.intensity_scale = 1000.0;
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 1);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Medium(), {});
+  int walls = 0;
+  for (const LidarPoint& p : scan.scan.points) {
+    const Eigen::Vector3d d = Xyz(p).normalized();
+    const Wall wall = RoomHit(kCentre, d);
+    if (wall.edge < 0.01) continue;  // within 1 cm of an edge of the room
+    // calibration_box_target on the walls, _concrete on the floor, _drywall
+    // (not in the table: default) on the ceiling.
+    const double rho = wall.axis != 2 ? 0.9 : d.z() < 0.0 ? 0.2 : 0.1;
+    const double expected = std::min(255.0, std::round(1000.0 * rho * wall.cos_incidence / (wall.range * wall.range)));
+    EXPECT_NEAR(p.intensity, expected, 1.0) << p.x << " " << p.y << " " << p.z;
+    walls += rho == 0.9;
+  }
+  EXPECT_GT(walls, 10000);
+}
+
+}  // namespace
+}  // namespace gauntlet::sensors
