@@ -19,6 +19,7 @@
 #include "gauntlet/reports/junit.h"
 #include "gauntlet/reports/summary_table.h"
 #include "gauntlet/sensors/imu_model.h"
+#include "gauntlet/sensors/lidar_config.h"
 #include "gauntlet/sim/world_info.h"
 
 namespace {
@@ -78,10 +79,16 @@ int List() {
   }
   std::cout << "platforms: " << Join(catalog.platforms) << "\n";
   std::cout << "imu presets: " << Join(sensors::ImuPresetNames()) << "\n";
+  std::cout << "lidar presets: " << Join(sensors::LidarPresetNames()) << "\n";
   std::cout << "estimators:\n";
   for (const auto& t : catalog.estimator_types) std::cout << "  " << t.type << " — " << t.description << "\n";
   std::cout << "degradation types:\n";
-  for (const auto& t : catalog.degradation_types) std::cout << "  " << t.type << " — " << t.description << "\n";
+  for (const auto& t : catalog.degradation_types) {
+    std::cout << "  " << t.type << " — " << t.description << "\n";
+    std::vector<std::string> params;
+    for (const auto& p : t.params) params.push_back(p.name + (p.unit.empty() ? "" : " [" + p.unit + "]"));
+    std::cout << "    " << Join(params) << "\n";
+  }
   std::cout << "metrics: " << Join(catalog.metrics) << "\n";
   return kExitPass;
 }

@@ -20,6 +20,7 @@
 #   bench_dead_reckoning  ImuDeadReckoning::AddImu + Estimate per sample
 #   bench_lidar           the LiDAR model: OS1-64 scans in office and tunnel, clear and smoky, 1 and 2 threads
 #   bench_lidar_raw       Embree RayScene of a 64 x 1024 scan vs raw rtcIntersect16 and mj_ray
+#   bench_lidar_medium_return  MediumReturnModel::Evaluate per ray (table and running sums), MediumState::Segments
 
 if(NOT GAUNTLET_BUILD_BENCHMARKS)
   return()
@@ -60,4 +61,9 @@ if(TARGET gauntlet_sensors_lidar)
 endif()
 if(TARGET gauntlet_sensors_lidar)
   gauntlet_benchmark(bench_lidar SOURCES lidar_benchmark.cpp LIBS gauntlet_sensors_lidar gauntlet_sim)
+endif()
+if(TARGET gauntlet_sensors_lidar)
+  gauntlet_benchmark(bench_lidar_medium_return SOURCES lidar_medium_return_benchmark.cpp
+                     LIBS gauntlet_sensors_lidar)
+  target_include_directories(bench_lidar_medium_return PRIVATE ${CMAKE_SOURCE_DIR}/sensors/lidar/src)
 endif()

@@ -8,12 +8,15 @@
 //
 // Counters (wall clock, UseRealTime):
 //   Mrays_per_s  rays cast and shaded per wall second, millions
-//   ms_per_scan  wall ms per 65,536-ray scan
+//   points_per_scan  returns per scan
+// (the Time column is the wall time per 65,536-ray scan)
 //
 // Project goals (issue 3; a benchmark never fails on them): clear air
 // >= 25 Mrays/s on 2 threads and >= 50 % of the raw Embree rate on the same
 // scene; a ray through a medium <= 3x a clear ray; a smoke-filled scene
 // >= 8 Mrays/s. Real-time need of an OS1-64 at 20 Hz: 1.3 Mrays/s.
+#include <malloc.h>
+
 #include <string>
 #include <vector>
 
@@ -99,9 +102,6 @@ void BM_LidarScan(benchmark::State& state, const World& (*world)(), Air air) {
   }
   const double rays = static_cast<double>(config.RaysPerScan()) * static_cast<double>(state.iterations());
   state.counters["Mrays_per_s"] = benchmark::Counter(rays * 1e-6, benchmark::Counter::kIsRate);
-  state.counters["ms_per_scan"] =
-      benchmark::Counter(1e3 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate |
-                                                                            benchmark::Counter::kInvert);
   state.counters["points_per_scan"] = static_cast<double>(points) / static_cast<double>(state.iterations());
 }
 
@@ -115,4 +115,13 @@ BENCHMARK_CAPTURE(BM_LidarScan, tunnel_smoke_everywhere, &Tunnel, Air::kSmokeEve
 }  // namespace
 }  // namespace gauntlet
 
-BENCHMARK_MAIN();
+// As the gauntlet command does (app/main.cpp): keep freed memory mapped, so
+// each scan's buffers do not page-fault afresh.
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

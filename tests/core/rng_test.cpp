@@ -172,7 +172,8 @@ TEST(CounterRandomTest, ValueDependsOnlyOnKeyAndIndex) {
 }
 
 // N(0, 1) over consecutive indices: mean 0 ± 4/√N, variance 1 ± 4√(2/N),
-// lag-1 correlation ~N(0, 1/N); uniforms in [0, 1) with mean ½ ± 4√(1/12/N).
+// tail fractions, lag-1 correlation ~N(0, 1/N); uniforms in [0, 1) with
+// mean ½ ± 4√(1/12/N).
 TEST(CounterRandomTest, MomentsOverConsecutiveIndices) {
   const CounterRandom r(3, "lidar0", "range");
   std::vector<double> x(kN);
@@ -189,9 +190,17 @@ TEST(CounterRandomTest, MomentsOverConsecutiveIndices) {
   }
   const double mean = sum / kN;
   double ss = 0.0;
-  for (const double v : x) ss += (v - mean) * (v - mean);
+  int beyond_2 = 0, beyond_3 = 0;
+  for (const double v : x) {
+    ss += (v - mean) * (v - mean);
+    beyond_2 += std::abs(v) > 2.0;
+    beyond_3 += std::abs(v) > 3.0;
+  }
   EXPECT_NEAR(mean, 0.0, 4.0 / std::sqrt(kN));
   EXPECT_NEAR(ss / (kN - 1), 1.0, 4.0 * std::sqrt(2.0 / kN));
+  // Tails: P(|z| > 2) = 0.0455, P(|z| > 3) = 0.0027 (binomial, 4σ).
+  EXPECT_NEAR(beyond_2 / static_cast<double>(kN), 0.0455, 4.0 * std::sqrt(0.0455 * 0.9545 / kN));
+  EXPECT_NEAR(beyond_3 / static_cast<double>(kN), 0.0027, 4.0 * std::sqrt(0.0027 * 0.9973 / kN));
   EXPECT_NEAR(usum / kN, 0.5, 4.0 * std::sqrt(1.0 / 12.0 / kN));
   const std::vector<double> head(x.begin(), x.end() - 1), tail(x.begin() + 1, x.end());
   EXPECT_LT(std::abs(Correlation(head, tail)), 4.0 / std::sqrt(kN));

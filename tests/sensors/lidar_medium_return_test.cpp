@@ -128,14 +128,16 @@ TEST(MediumReturnTest, ReferenceMatchesABruteForceDoubleSum) {
 
 // ------------------------------------------------------------ (b) the table
 
-// The table interpolates ln J bilinearly in u = ln α (Δu = 0.103) and
-// v = ln(R0 - 0.9 m) (Δv ≈ 0.063, ≈ 0.25 m in R0 near the peak at 4-5 m).
-// The error bound Δ²/8 · |∂² ln J| is ≤ 0.1 % in u and ≤ 0.6 % in v where
-// ln J bends most (the peak, ∂²/∂R² ln P ≈ -(2π/L)² ≈ -1.1/m²); measured
-// ≤ 0.25 % over this grid. Range: where the maximum moves from R0 to the
-// peak, R*(R0) has a kink of slope 1 and linear interpolation errs by at
-// most a quarter column, ≈ 0.06 m; measured ≤ 0.03 m. Tolerances: 1 % and
-// 0.1 m.
+// In a fog from the sensor P rises to one peak, so the table holds the peak
+// (P_peak, R_peak) per α and P(R0) below it, and returns
+// P(min(R0, R_peak)) at min(R0, R_peak). It interpolates ln J linearly in
+// u = ln α (Δu = 0.103) and, below the peak, bilinearly in u and
+// v = ln(R0 - 0.9 m) (Δv ≈ 0.03, ≈ 0.12 m in R0 at the peak). The bound
+// Δ²/8 · |∂² ln J| is ≈ 0.2 % in v at the peak (∂²/∂R² ln P ≈ -(2π/L)²
+// = -1.1/m²) and ≈ 0.1 % in u at α ≈ 5 1/m; measured ≤ 0.1 % over this
+// grid. The range is min(R0, R_peak) with only R_peak(α) interpolated:
+// measured ≤ 1 mm. Tolerances: 1 % and 0.01 m (the brief allowed 2 % and
+// 0.1 m; a kink-straddling interpolation of the range once erred by 4 cm).
 TEST(MediumReturnTest, TableMatchesReferenceOverAlphaAndRange) {
   for (const double alpha : {0.005, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 5.0}) {
     for (const double r0 : {1.0, 1.5, 2.0, 3.0, 4.0, 4.5, 5.0, 8.0, 20.0, 50.0, 150.0}) {
@@ -144,8 +146,19 @@ TEST(MediumReturnTest, TableMatchesReferenceOverAlphaAndRange) {
       const SoftReturn reference = Model().Reference(fog, r0);
       EXPECT_NEAR(table.strength, reference.strength, 0.01 * reference.strength)
           << "alpha " << alpha << " R0 " << r0;
-      EXPECT_NEAR(table.range_m, reference.range_m, 0.1) << "alpha " << alpha << " R0 " << r0;
+      EXPECT_NEAR(table.range_m, reference.range_m, 0.01) << "alpha " << alpha << " R0 " << r0;
     }
+  }
+}
+
+TEST(MediumReturnTest, TableRangeFollowsATargetJustShortOfThePeak) {
+  // α = 2: R_peak = 4.122 m. A target short of it caps the maximum at R0,
+  // read at R0 - L/2; a target beyond it does not.
+  for (const double r0 : {4.0, 4.07, 4.1, 4.12, 4.2, 6.0}) {
+    const Segments smoke{{0.0, r0, 2.0}};
+    const SoftReturn table = Model().Evaluate(smoke, r0);
+    EXPECT_NEAR(table.range_m, Model().Reference(smoke, r0).range_m, 0.005) << r0;
+    EXPECT_NEAR(table.range_m, std::min(r0, 4.122) - 0.5 * kPulseLength, 0.005) << r0;
   }
 }
 
@@ -158,7 +171,7 @@ TEST(MediumReturnTest, TableScalesAStartInsideTheOverlapGap) {
     const SoftReturn table = Model().Evaluate(fog, 100.0);
     const SoftReturn reference = Model().Reference(fog, 100.0);
     EXPECT_NEAR(table.strength, reference.strength, 0.01 * reference.strength) << alpha;
-    EXPECT_NEAR(table.range_m, reference.range_m, 0.1) << alpha;
+    EXPECT_NEAR(table.range_m, reference.range_m, 0.01) << alpha;
   }
 }
 
@@ -168,10 +181,10 @@ TEST(MediumReturnTest, TableScalesAStartInsideTheOverlapGap) {
 // (medium_return.cpp, Eq. (2)) and find the maximum between nodes with a
 // parabola. For the profiles below the error against Reference was measured
 // ≤ 1.3e-4 in strength and ≤ 1.3 mm in range: tolerances 2e-3 and 0.01 m.
-// Over random profiles (the last test) it reached 7e-4 and 0.07 m where a
-// flat-topped maximum sits on a kink of P'' (a segment edge crossing the
-// window's end): there the parabola errs by ~h² ΔP''/8, and the range of a
-// flat maximum is ill-defined by nature (δR ≈ √(2 δP / |P''|)).
+// Over 3000 random profiles (as in the last test) it reached 2.8e-4 and
+// 8 mm, where a flat maximum sits on a kink of P'' (a segment edge crossing
+// the window's end): there the parabola errs by ~h² ΔP''/8, and the range of
+// a flat maximum is loosely defined by nature (δR ≈ √(2 δP / |P''|)).
 constexpr double kGeneralStrength = 2e-3;
 constexpr double kGeneralRange = 0.01;
 
@@ -207,16 +220,25 @@ TEST(MediumReturnTest, GeneralPathAgreesWithTheTable) {
     const SoftReturn general = Model().Evaluate({{0.0, 20.0, alpha}, {20.0, 80.0, alpha}}, 80.0);
     EXPECT_NEAR(general.strength, table.strength, (0.01 + kGeneralStrength) * table.strength)
         << alpha;
-    EXPECT_NEAR(general.range_m, table.range_m, 0.1 + kGeneralRange) << alpha;
+    EXPECT_NEAR(general.range_m, table.range_m, 0.01 + kGeneralRange) << alpha;
   }
+}
+
+TEST(MediumReturnTest, PeakJustBeforeTheTailKeepsItsParabola) {
+  // A thin slab whose flat maximum lies on the last grid node before the
+  // sweep's closed-form jump over the medium's tail. That node must still
+  // be refined by its neighbours (a rounding tie once made it "exact" at
+  // the node: 6.7e-4 low and 0.067 m off).
+  ExpectGeneralMatchesReference({{9.0173092298272, 13.438907455410241, 0.02983767436133988}},
+                                23.257714274836506);
 }
 
 TEST(MediumReturnTest, RandomProfilesMatchReference) {
   // 200 profiles of 1-4 segments, α log-uniform in [0.005, 5] 1/m, lengths
   // 0.05-30 m, gaps up to 10 m, R0 in [1, 100] m; uniform draws from the raw
   // mt19937 stream (its output is specified, unlike the distributions').
-  // Tolerances from the sweep described above: 3e-3 and 0.1 m on the
-  // running sums, the table's 1 % on single fogs from the sensor.
+  // Tolerances from the sweep described above: 2e-3 and 0.03 m on the
+  // running sums, the table's 1 % and 0.01 m on single fogs from the sensor.
   std::mt19937 rng(3);
   const auto uniform = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
   for (int trial = 0; trial < 200; ++trial) {
@@ -233,8 +255,8 @@ TEST(MediumReturnTest, RandomProfilesMatchReference) {
     const SoftReturn soft = Model().Evaluate(profile, r0);
     const bool table = profile.size() == 1 && profile[0].s0 <= 0.9;
     EXPECT_NEAR(soft.strength, reference.strength,
-                (table ? 0.01 : 3e-3) * reference.strength) << "trial " << trial;
-    EXPECT_NEAR(soft.range_m, reference.range_m, 0.1) << "trial " << trial;
+                (table ? 0.01 : kGeneralStrength) * reference.strength) << "trial " << trial;
+    EXPECT_NEAR(soft.range_m, reference.range_m, table ? 0.01 : 0.03) << "trial " << trial;
   }
 }
 

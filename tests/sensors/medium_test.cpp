@@ -309,6 +309,18 @@ TEST(MediumTest, OverlappingVolumesAddTheirAlpha) {
   EXPECT_NEAR(state.AlphaAt({7, 0, 0}, kVisibleWavelengthNm), 3.0, kExact);
 }
 
+TEST(MediumTest, AlphaAfterOverlapsCarriesNoRoundingResidue) {
+  // 0.1 + 0.2 - 0.1 - 0.2 is 5.6e-17 in doubles, not 0: a volume after the
+  // overlap must still read its own α exactly.
+  const MediumState state = StateOf({Box({6, 0, 0}, {2, 1, 1}, 0.1), Box({8, 0, 0}, {2, 1, 1}, 0.2),
+                                     Box({20, 0, 0}, {1, 1, 1}, 1e-3)});
+  std::vector<AlphaSegment> segments;
+  state.Segments(Eigen::Vector3d::Zero(), kX, 100.0, kVisibleWavelengthNm, segments);
+  ASSERT_EQ(segments.size(), 4u);
+  EXPECT_EQ(segments[3].alpha, 1e-3);
+  EXPECT_NEAR(segments[3].s0, 19.0, kExact);
+}
+
 TEST(MediumTest, SegmentsAreOrderedDisjointAndSumToTheOpticalDepth) {
   // Random rays through overlapping volumes with falloff: the pieces are
   // ordered, disjoint, α > 0, and Σ α Δs equals OpticalDepth to 1e-12

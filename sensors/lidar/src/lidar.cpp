@@ -7,6 +7,7 @@
 
 #include <mujoco/mujoco.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -62,6 +63,7 @@ void AzEl(const Eigen::Vector3d& d, double* az_deg, double* el_deg) {
 struct PatternRay {
   Eigen::Vector3d d_S;
   double t_s;       // fire time from the scan start, s
+  Timestamp t_ns;   // the same, ns
   std::uint16_t ring;
   float az_deg, el_deg;
 };
@@ -76,6 +78,14 @@ struct Return {
 // What one ray produced: up to two returns, in output order.
 struct RayResult {
   Return returns[kMaxReturns];
+  int count = 0;
+};
+
+// The points of one ray as delivered, built in parallel so that gathering a
+// scan is a copy.
+struct RayPoints {
+  LidarPoint points[kMaxReturns];
+  ReturnLabel labels[kMaxReturns];
   int count = 0;
 };
 
@@ -105,6 +115,14 @@ struct Lidar::Impl {
   // receiver noise of that return.
   CounterRandom dropout, return_noise;
   std::unique_ptr<tbb::task_arena> arena;
+  std::vector<RayPoints> results;  // per ray of the scan under way, reused
+  // Per-thread buffers of one block, reused across blocks and scans.
+  struct Scratch {
+    std::vector<RayQuery> queries = std::vector<RayQuery>(kBlockRays);
+    std::vector<RayHit> hits = std::vector<RayHit>(kBlockRays);
+    std::vector<AlphaSegment> segments;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
 
   Impl(const LidarConfig& c, std::uint64_t s)
       : config(c),
@@ -142,6 +160,7 @@ void Lidar::Impl::BuildSpinningPattern() {
       PatternRay& r = pattern[i++];
       r.d_S = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
       r.t_s = c * column_s + b * config.beam_fire_interval_s;
+      r.t_ns = static_cast<Timestamp>(std::llround(r.t_s * 1e9));
       r.ring = static_cast<std::uint16_t>(b);
       double az_deg = 0.0, el_deg = 0.0;
       AzEl(r.d_S, &az_deg, &el_deg);
@@ -172,6 +191,7 @@ void Lidar::Impl::BuildRosettePattern(Timestamp t_start) {
     r.d_S = {std::cos(off_axis), std::sin(off_axis) * std::cos(around),
              std::sin(off_axis) * std::sin(around)};
     r.t_s = t_s;
+    r.t_ns = static_cast<Timestamp>(std::llround(t_s * 1e9));
     r.ring = 0;
     double az_deg = 0.0, el_deg = 0.0;
     AzEl(r.d_S, &az_deg, &el_deg);
@@ -364,14 +384,15 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
 
   const int n = static_cast<int>(s.pattern.size());
   const int blocks = (n + kBlockRays - 1) / kBlockRays;
-  std::vector<RayResult> results(static_cast<std::size_t>(n));
+  std::vector<RayPoints>& results = s.results;
+  results.resize(static_cast<std::size_t>(n));
   const double period_s = ToSeconds(s.period);
   s.arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& r) {
-      std::vector<RayQuery> queries(kBlockRays);
-      std::vector<RayHit> hits(kBlockRays);
-      std::vector<AlphaSegment> segments;
-      segments.reserve(8);
+      Impl::Scratch& buffers = s.scratch.local();
+      std::vector<RayQuery>& queries = buffers.queries;
+      std::vector<RayHit>& hits = buffers.hits;
+      std::vector<AlphaSegment>& segments = buffers.segments;
       for (int block = r.begin(); block != r.end(); ++block) {
         const int first = block * kBlockRays;
         const int count = std::min(kBlockRays, n - first);
@@ -380,7 +401,7 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
         Pose X_WS = Pose::Identity();
         for (int j = 0; j < count; ++j) {
           const PatternRay& ray = s.pattern[static_cast<std::size_t>(first + j)];
-          const Timestamp t = t_start + static_cast<Timestamp>(std::llround(ray.t_s * 1e9));
+          const Timestamp t = t_start + ray.t_ns;
           if (t != last_t) {
             X_WS = s.SensorPoseAt(motion, t, &hint);
             last_t = t;
@@ -400,13 +421,28 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
         // The medium at the block's middle instant (a block spans < 1 ms).
         const PatternRay& mid = s.pattern[static_cast<std::size_t>(first + count / 2)];
         const MediumState state =
-            medium.empty() ? MediumState() : medium.At(t_start + static_cast<Timestamp>(std::llround(mid.t_s * 1e9)));
+            medium.empty() ? MediumState() : medium.At(t_start + mid.t_ns);
         for (int j = 0; j < count; ++j) {
           const std::int64_t ray_id = index * n + first + j;
-          results[static_cast<std::size_t>(first + j)] =
-              s.Shade(ray_id, s.pattern[static_cast<std::size_t>(first + j)],
-                      queries[static_cast<std::size_t>(j)], hits[static_cast<std::size_t>(j)], state,
-                      occlusion, segments);
+          const PatternRay& ray = s.pattern[static_cast<std::size_t>(first + j)];
+          const RayResult result = s.Shade(ray_id, ray, queries[static_cast<std::size_t>(j)],
+                                           hits[static_cast<std::size_t>(j)], state, occlusion, segments);
+          RayPoints& out = results[static_cast<std::size_t>(first + j)];
+          out.count = result.count;
+          for (int k = 0; k < result.count; ++k) {
+            const Return& ret = result.returns[k];
+            LidarPoint& p = out.points[k];
+            const Eigen::Vector3d xyz = ret.range_m * ray.d_S;
+            p.x = static_cast<float>(xyz.x());
+            p.y = static_cast<float>(xyz.y());
+            p.z = static_cast<float>(xyz.z());
+            // Quantised to whole counts, 0-255 (round half up).
+            p.intensity = static_cast<float>(static_cast<int>(std::clamp(ret.intensity, 0.0, 255.0) + 0.5));
+            p.t = static_cast<float>(ray.t_s);
+            p.ring = ray.ring;
+            p.return_index = static_cast<std::uint8_t>(k);
+            out.labels[k] = ret.label;
+          }
         }
       }
     });
@@ -420,26 +456,15 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
   out.labels.reserve(static_cast<std::size_t>(n));
   out.stats.rays = n;
   for (int i = 0; i < n; ++i) {
-    const RayResult& result = results[static_cast<std::size_t>(i)];
-    const PatternRay& ray = s.pattern[static_cast<std::size_t>(i)];
+    const RayPoints& ray = results[static_cast<std::size_t>(i)];
     bool hard = false, soft = false, cover = false;
-    for (int k = 0; k < result.count; ++k) {
-      const Return& ret = result.returns[k];
-      LidarPoint p;
-      const Eigen::Vector3d xyz = ret.range_m * ray.d_S;
-      p.x = static_cast<float>(xyz.x());
-      p.y = static_cast<float>(xyz.y());
-      p.z = static_cast<float>(xyz.z());
-      p.intensity = static_cast<float>(std::clamp(std::round(ret.intensity), 0.0, 255.0));
-      p.t = static_cast<float>(ray.t_s);
-      p.ring = ray.ring;
-      p.return_index = static_cast<std::uint8_t>(k);
-      out.scan.points.push_back(p);
-      out.labels.push_back(ret.label);
-      out.stats.intensity_sum += p.intensity;
-      hard |= ret.label == ReturnLabel::kHardTarget;
-      soft |= ret.label == ReturnLabel::kMedium;
-      cover |= ret.label == ReturnLabel::kSensorCover;
+    for (int k = 0; k < ray.count; ++k) {
+      out.scan.points.push_back(ray.points[k]);
+      out.labels.push_back(ray.labels[k]);
+      out.stats.intensity_sum += ray.points[k].intensity;
+      hard |= ray.labels[k] == ReturnLabel::kHardTarget;
+      soft |= ray.labels[k] == ReturnLabel::kMedium;
+      cover |= ray.labels[k] == ReturnLabel::kSensorCover;
     }
     out.stats.hard_returns += hard;
     out.stats.medium_returns += soft;

@@ -27,9 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <cstddef>
-#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -46,9 +44,9 @@ constexpr double kPi = std::numbers::pi;
 // segments (α 0.005 .. 5 1/m, R0 1 .. 150 m) was 6e-5 (strength, relative)
 // and 1 mm (range) at 0.05 m cells and 5e-4 and 1.5 mm at 0.2 m, where a ray
 // costs a quarter as much. P between nodes is found by a parabola (P is
-// smooth on the scale L / 2π ≈ 1 m); over 3000 random profiles the worst
-// was 7e-4 and 0.07 m, at flat maxima on a kink of P'' (a segment edge
-// crossing the window's end).
+// smooth on the scale L / 2π ≈ 1 m); over 3000 random profiles of 1-4
+// segments the worst was 2.8e-4 and 8 mm, at flat maxima on a kink of P''
+// (a segment edge crossing the window's end).
 constexpr double kGridStep = 0.2;  // m
 constexpr int kMaxWindowCells = 256;
 // Pieces on the overlap ramp are at most this long (g = ξ/r² curves most
@@ -66,11 +64,12 @@ constexpr int kMaxSuffixSegments = 64;
 // The homogeneous table: rows log-spaced in α, columns log-spaced in
 // δ = R0 - overlap_start (P(R0) grows like δ⁴ near the overlap start, so ln P
 // is nearly linear in ln δ there). Sizes chosen from the measured
-// interpolation error (see Evaluate).
+// interpolation error (see Evaluate): 96 columns gave 0.28 %, 192 give 0.1 %
+// (98 KB of floats).
 constexpr double kTableAlphaMin = 1e-4;  // 1/m; below, J is flat in α
 constexpr double kTableAlphaMax = 50.0;  // 1/m (MOR 6 cm)
 constexpr int kTableRows = 128;
-constexpr int kTableColumns = 96;
+constexpr int kTableColumns = 192;
 constexpr double kTableDepthMin = 0.01;  // m: δ below it scales as δ⁴
 // The table's rows are integrated on a fine grid (L / 1200 ≈ 5 mm).
 constexpr int kTableWindowCells = 1200;
@@ -122,7 +121,11 @@ struct PieceMoments {
   double m0, m1, m2;  // ∫ v^n e^{-2αu} du, m^(n+1)
   Phasor z0, z1, z2;  // ∫ v^n e^{-(2α+iω)u} du
   double decay;       // e^{-2αd}
+  Phasor turn;        // e^{-iωd}, the phasor's advance over the piece
 };
+
+// e^{-iθ}.
+inline Phasor Turn(double angle) { return {std::cos(angle), -std::sin(angle)}; }
 
 PieceMoments MomentsOf(double alpha, double omega, double d) {
   PieceMoments m{};
@@ -144,9 +147,11 @@ PieceMoments MomentsOf(double alpha, double omega, double d) {
     m.m2 = 0.5 * (0.25 * d * d * one_minus * inv_s - d * one_plus * inv_s * inv_s +
                   2.0 * one_minus * inv_s * inv_s * inv_s);
   }
-  // s = 2α + iω, 1/s = (2α - iω)/|s|²; |ωd| >= 2π/n keeps (2) well
-  // conditioned for the pieces that matter.
-  const Phasor e{m.decay * std::cos(omega * d), -m.decay * std::sin(omega * d)};  // E
+  // s = 2α + iω, 1/s = (2α - iω)/|s|². For a short piece A1 and A2 lose
+  // relative accuracy to cancellation, but their absolute error stays
+  // ~ε/|s|³ (1e-16 m³), far below any piece that matters.
+  m.turn = Turn(omega * d);
+  const Phasor e{m.decay * m.turn.re, m.decay * m.turn.im};  // E
   const double norm = 4.0 * alpha * alpha + omega * omega;
   const Phasor inv_s{2.0 * alpha / norm, -omega / norm};
   const Phasor one_minus{1.0 - e.re, -e.im};
@@ -209,6 +214,7 @@ struct SweepInput {
   // the densest segment is behind); beta_max beyond.
   const double* beta_suffix_max;
   int suffix_count;
+  int min_nodes = 0;  // no early stop before this node (the table's rows)
 };
 
 // Evaluates P at the grid nodes y_j = origin + j h, j = 1 .. cells, by the
@@ -219,8 +225,10 @@ struct SweepInput {
 // (ξ <= 1, T² non-increasing) the rest is at most
 // β_ahead T²(R) min(1/R - 1/r_end, L / (2 R²)) (∫ K over a pulse is L/2).
 // Once no medium is ahead the window's mass alone bounds every later P.
-// ring0 / ring_z hold the last n cell integrals (n = cells per pulse); they
-// need no initialisation.
+// Nodes jumped over (clear stretches with an empty window, where P = 0, and
+// the frozen tail, taken in closed form) are not visited; the table's rows,
+// which record every node, have neither. ring0 / ring_z hold the last n cell
+// integrals (n = cells per pulse); they need no initialisation.
 template <typename Visit>
 SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, double* ring0,
                 Phasor* ring_z, Visit&& visit) {
@@ -231,9 +239,10 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
 
   int k = 0;  // first segment not wholly behind the current position
   while (k < in.segment_count && seg[k].s1 <= in.r_start) ++k;
-  // Segment `cached`: β and the moments of a full cell (m2, z2 also times 3
-  // for the far-field form below).
-  int cached = -1;
+  // β of segment `cached`, and the moments of a full cell of segment
+  // `full_for` (m2 = A2/2 and z2 also times 3, i.e. (3/2) A2, for the
+  // far-field form below), loaded when a full cell first needs them.
+  int cached = -1, full_for = -1;
   double beta = 0.0;
   PieceMoments full{};
   double m2_3 = 0.0;
@@ -241,10 +250,18 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
   const auto load = [&](int index) {
     cached = index;
     beta = pulse.beta_per_alpha * seg[index].alpha;
+  };
+  const auto load_full = [&](int index) {
+    if (cached != index) load(index);
+    full_for = index;
     full = MomentsOf(seg[index].alpha, pulse.omega, h);
     m2_3 = 3.0 * full.m2;
     z2_3 = {3.0 * full.z2.re, 3.0 * full.z2.im};
   };
+  // The last cut piece's moments, reused when α and length repeat (the
+  // equal pieces on the overlap ramp).
+  PieceMoments piece{};
+  double piece_alpha = -1.0, piece_length = -1.0;
   // β T² [g A0 + g' A1 + ½ g'' A2] about the midpoint m (g = ξ q, q = 1/r²,
   // ξ'' = 0), and its phasor part times `at`.
   const auto integrate = [&](double m, const PieceMoments& moments, const Phasor& at, double t2,
@@ -262,9 +279,9 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
     c0 += w * (g * moments.m0 + dg * moments.m1 + d2g * moments.m2);
     const Phasor z{g * moments.z0.re + dg * moments.z1.re + d2g * moments.z2.re,
                    g * moments.z0.im + dg * moments.z1.im + d2g * moments.z2.im};
-    const Phasor piece = Scale(w, Mul(at, z));
-    cz.re += piece.re;
-    cz.im += piece.im;
+    const Phasor part = Scale(w, Mul(at, z));
+    cz.re += part.re;
+    cz.im += part.im;
   };
 
   double t2 = in.t2_start;  // T² at the end of the last integrated piece
@@ -304,8 +321,9 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
     Phasor cz{};
     if (seg[k].s0 <= a && b <= seg[k].s1 && a >= pulse.overlap_full_m && a >= in.r_start) {
       // A full cell in one segment past the overlap ramp (nearly all of
-      // them): g = q, so g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - 3 A2/m)/m].
-      if (cached != k) load(k);
+      // them): g = q, g' = -2q/m, g'' = 6q/m², so
+      // g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - (3/2) A2 / m) / m].
+      if (full_for != k) load_full(k);
       const double inv_m = 1.0 / (a + 0.5 * h);
       const double wq = beta * t2 * inv_m * inv_m;
       c0 = wq * (full.m0 - 2.0 * inv_m * (full.m1 - inv_m * m2_3));
@@ -316,27 +334,37 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
     } else if (seg[k].s0 <= a && b <= seg[k].s1 && a >= in.r_start &&
                b <= pulse.overlap_full_m && h <= kRampPieceMax) {
       // A full cell on the overlap ramp.
-      if (cached != k) load(k);
+      if (full_for != k) load_full(k);
       integrate(a + 0.5 * h, full, phase[slot], t2, c0, cz);
       t2 *= full.decay;
     } else {
-      // A cell cut by segment edges, the overlap knee or the start.
+      // A cell cut by segment edges, the overlap knee or the start; the
+      // phasor at x is carried from piece to piece.
       double x = std::max(a, in.r_start);
+      Phasor at = phase[slot];
+      if (x > a) at = Mul(at, Turn(pulse.omega * (x - a)));
       while (x < b) {
         while (k < in.segment_count && seg[k].s1 <= x) ++k;
         if (k == in.segment_count || seg[k].s0 >= b) break;  // clear to the cell's end
-        x = std::max(x, seg[k].s0);                         // clear gap: T² unchanged
+        if (seg[k].s0 > x) {
+          // A clear gap: T² unchanged, the phasor turns.
+          at = Mul(at, Turn(pulse.omega * (seg[k].s0 - x)));
+          x = seg[k].s0;
+        }
         double end = std::min(b, seg[k].s1);
         if (x < pulse.overlap_full_m) {
           end = std::min({end, pulse.overlap_full_m, x + kRampPieceMax});
         }
         if (cached != k) load(k);
-        const PieceMoments moments = MomentsOf(seg[k].alpha, pulse.omega, end - x);
-        // The phasor at x: e^{-iω(a - origin)} e^{-iω(x - a)}.
-        const double offset = pulse.omega * (x - a);
-        const Phasor at_x = Mul(phase[slot], Phasor{std::cos(offset), -std::sin(offset)});
-        integrate(0.5 * (x + end), moments, at_x, t2, c0, cz);
-        t2 *= moments.decay;
+        const double d = end - x;
+        if (seg[k].alpha != piece_alpha || std::abs(d - piece_length) > 1e-12 * d) {
+          piece = MomentsOf(seg[k].alpha, pulse.omega, d);
+          piece_alpha = seg[k].alpha;
+          piece_length = d;
+        }
+        integrate(0.5 * (x + end), piece, at, t2, c0, cz);
+        t2 *= piece.decay;
+        at = Mul(at, piece.turn);
         x = end;
       }
     }
@@ -367,7 +395,7 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
       break;  // no medium ahead: the tail below
     }
     // Early stop, checked every kStopCheckCells (it costs a division).
-    if (best_node >= 0 && (j & (kStopCheckCells - 1)) == 0) {
+    if (best_node >= 0 && (j & (kStopCheckCells - 1)) == 0 && j >= in.min_nodes) {
       const double ahead = std::max(b, seg[k].s0);
       double future = 0.0;
       if (ahead < in.r_end) {
@@ -397,7 +425,8 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
   // slots read still hold medium cells, so nothing is written.
   const int tail_start = j;
   for (; k == in.segment_count && j < in.cells && j - last_nonzero < n && w0 >= best; ++j) {
-    if (j == tail_start + 1 && first_nonzero >= 0 && first_nonzero + n > j + 1) {
+    if (j == tail_start + 1 && first_nonzero >= 0 &&
+        std::min(first_nonzero + n, in.cells) >= j + 2) {
       // From node j (the window as it stands) until cell first_nonzero
       // leaves (at iteration first_nonzero + n) the window is frozen and
       // Eq. (1) is a sinusoid in R: P = ½ (w0 - |wz| cos(ωx + φ)),
@@ -406,30 +435,45 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
       // form and jump there.
       const int leave = std::min(first_nonzero + n, in.cells);
       const double x_a = j * h, x_b = leave * h;
-      const double magnitude = std::hypot(wz.re, wz.im);
+      const double magnitude = std::sqrt(wz.re * wz.re + wz.im * wz.im);
       const double phi = std::atan2(wz.im, wz.re);
       const auto sinusoid = [&](double x) {
         return 0.5 * (w0 - magnitude * std::cos(pulse.omega * x + phi));
       };
       const double turns = (kPi - phi - pulse.omega * x_a) / (2.0 * kPi);
       const double x_star = x_a + (turns - std::floor(turns)) * pulse.length_m;
-      const double p_a = sinusoid(x_a), p_b = sinusoid(x_b);
-      double value = std::max(p_a, p_b);
-      double range = p_a >= p_b ? x_a : x_b;
-      if (x_star <= x_b) {
-        value = 0.5 * (w0 + magnitude);
-        range = x_star;
+      // P at nodes leave, leave - 1, leave - 2 from one sincos,
+      // cos(θ - mωh) = cos θ cos mωh + sin θ sin mωh (phase[m] = e^{-imωh}).
+      const double theta_b = pulse.omega * x_b + phi;
+      const double cos_b = std::cos(theta_b), sin_b = std::sin(theta_b);
+      const auto back = [&](int m) {
+        return 0.5 * (w0 - magnitude * (cos_b * phase[m].re - sin_b * phase[m].im));
+      };
+      const double p_b = back(0), p_b1 = back(1), p_b2 = back(2);
+      if (x_star > x_a && x_star < x_b) {
+        // The sinusoid's own maximum lies inside: exact, beats every node there.
+        const double top = 0.5 * (w0 + magnitude);
+        if (top > best) {
+          best = top;
+          exact = true;
+          exact_range = in.origin + x_star;
+          best_node = leave;  // later nodes compare against it
+        }
+      } else if (p_b > best) {
+        // Rising to the end: node `leave` is an ordinary node (refined by
+        // its neighbours, the next one computed below).
+        best = p_b;
+        best_node = leave;
+        before = p_b1;
+        before2 = p_b2;
+        has_after = false;
       }
-      if (value > best) {
-        best = value;
-        exact = true;
-        exact_range = in.origin + range;
-        best_node = leave;  // later nodes compare against it
-      } else if (best_node == j) {
+      // Otherwise the maximum over the range is node j, already recorded.
+      if (best_node == j) {
         after = sinusoid(x_a + h);  // node j + 1, for the parabola
         has_after = true;
       }
-      previous2 = sinusoid(x_b - h);
+      previous2 = p_b1;
       previous = p_b;
       if (leave >= in.cells) {
         j = leave;
@@ -519,19 +563,26 @@ double ReportedRange(const Pulse& pulse, double peak_range_m) {
 
 }  // namespace
 
-// The homogeneous table, J(α, δ) = max_{R <= R0} P(R) / (β e^{-2α overlap_start})
-// (the attenuation to the overlap start and β ∝ α factored out, so ln J is
-// smooth in ln α), with the peak's R, over u = ln α and v = ln δ,
-// δ = R0 - overlap_start. Beyond δ_max every row's global peak is included,
-// so J no longer depends on R0.
+// The homogeneous table. In a fog from the sensor P(R) rises to one peak
+// P_peak at R_peak and falls after it (checked row by row when the table is
+// built), so max_{R <= R0} P = P(min(R0, R_peak)), reached at
+// min(R0, R_peak): the range is exact, and only P_peak(α), R_peak(α) (1D in
+// u = ln α) and P(R0) below the peak (2D in u and v = ln δ, δ = R0 -
+// overlap_start) are interpolated. Values are stored as
+// ln J = ln(P / (β e^{-2α overlap_start})): with the attenuation to the
+// overlap start and β ∝ α factored out, ln J is smooth in ln α (it tends to
+// a constant as α -> 0 and to -2 ln α plus a constant as α grows), and
+// P ∝ δ⁴ near the overlap start makes it nearly linear in ln δ there.
 struct MediumReturnModel::Table {
   Pulse pulse;
   Grid grid;  // general path
+  bool valid = false;  // every row rose to a single peak
   double u0 = 0.0, du = 0.0;
   double v0 = 0.0, dv = 0.0;
-  double depth_max = 0.0;  // m: δ beyond which every row is saturated
-  std::vector<float> ln_j;        // [row * kTableColumns + column]
-  std::vector<float> peak_range;  // m, unshifted R of the maximum
+  double depth_max = 0.0;          // m: δ of the last column, beyond every row's peak
+  std::vector<double> ln_j_peak;   // [row]: ln J of P_peak
+  std::vector<double> peak_range;  // [row]: R_peak, m (unshifted)
+  std::vector<float> ln_j;         // [row * kTableColumns + column]: ln J of P(R0)
 };
 
 MediumReturnModel::MediumReturnModel(const MediumReturnParams& params) : params_(params) {
@@ -542,82 +593,72 @@ MediumReturnModel::MediumReturnModel(const MediumReturnParams& params) : params_
       std::clamp(static_cast<int>(std::lround(pulse.length_m / kGridStep)), 8, kMaxWindowCells);
   table->grid = MakeGrid(pulse, n_general);
 
-  // One row per α: P on the fine grid from the overlap start, then the
-  // running maximum at each column's R0.
+  // One row per α: P at every node of the fine grid from the overlap start,
+  // at least a pulse length out (past every homogeneous peak, which lies
+  // within L/2 + 1 m of it) and on until nothing later can win.
   const Grid fine = MakeGrid(pulse, kTableWindowCells);
+  const double h = fine.step_m;
   std::vector<double> ring0(kTableWindowCells);
   std::vector<Phasor> ring_z(kTableWindowCells);
   table->u0 = std::log(kTableAlphaMin);
   table->du = (std::log(kTableAlphaMax) - table->u0) / (kTableRows - 1);
   std::vector<std::vector<double>> rows(kTableRows);
-  std::vector<double> peak_ranges(kTableRows), peak_values(kTableRows);
+  table->ln_j_peak.resize(kTableRows);
+  table->peak_range.resize(kTableRows);
+  std::vector<double> scales(kTableRows);
+  bool valid = true;
   double depth_max = 0.0;
-  const AlphaSegment everywhere{0.0, 2.0 * kTableRangeMax, 0.0};
   for (int i = 0; i < kTableRows; ++i) {
-    AlphaSegment segment = everywhere;
-    segment.alpha = std::exp(table->u0 + i * table->du);
-    SweepInput in{&segment, 1, pulse.overlap_start_m,
-                  std::exp(-2.0 * segment.alpha * pulse.overlap_start_m), pulse.overlap_start_m,
-                  static_cast<int>((kTableRangeMax - pulse.overlap_start_m) / fine.step_m),
-                  kTableRangeMax, pulse.beta_per_alpha * segment.alpha, nullptr, 0};
-    std::vector<double>& p = rows[static_cast<std::size_t>(i)];
+    const std::size_t row = static_cast<std::size_t>(i);
+    const double alpha = std::exp(table->u0 + i * table->du);
+    const AlphaSegment fog{0.0, 2.0 * kTableRangeMax, alpha};
+    SweepInput in{&fog, 1, pulse.overlap_start_m,
+                  std::exp(-2.0 * alpha * pulse.overlap_start_m), pulse.overlap_start_m,
+                  static_cast<int>((kTableRangeMax - pulse.overlap_start_m) / h), kTableRangeMax,
+                  pulse.beta_per_alpha * alpha, nullptr, 0, kTableWindowCells};
+    std::vector<double>& p = rows[row];
     p.assign(1, 0.0);  // node 0: R = overlap start, P = 0
     const SweepPeak peak = Sweep(pulse, fine, in, ring0.data(), ring_z.data(),
                                  [&p](int, double value) { p.push_back(value); });
-    const double node_range = pulse.overlap_start_m + peak.node * fine.step_m;
-    peak_ranges[static_cast<std::size_t>(i)] =
-        RefinePeak(peak, node_range, fine.step_m, kTableRangeMax,
-                   peak_values[static_cast<std::size_t>(i)]);
-    depth_max = std::max(depth_max, peak_ranges[static_cast<std::size_t>(i)] -
-                                        pulse.overlap_start_m);
+    double peak_value = 0.0;
+    const double peak_range = RefinePeak(peak, pulse.overlap_start_m + peak.node * h, h,
+                                         kTableRangeMax, peak_value);
+    // Single peak: P never falls on the way up.
+    for (int m = 1; m < peak.node; ++m) {
+      if (p[static_cast<std::size_t>(m)] < p[static_cast<std::size_t>(m - 1)]) valid = false;
+    }
+    scales[row] = pulse.beta_per_alpha * alpha * std::exp(-2.0 * alpha * pulse.overlap_start_m);
+    table->ln_j_peak[row] = std::log(peak_value / scales[row]);
+    table->peak_range[row] = peak_range;
+    depth_max = std::max(depth_max, peak_range - pulse.overlap_start_m);
   }
-  // The last column lies a little beyond every row's peak, so it holds the
-  // global maxima.
-  table->depth_max = depth_max + 2.0 * fine.step_m;
+  // The last column lies a little beyond every row's peak, so that a row's
+  // neighbour still has P(R0) wherever R0 is below the row's own peak.
+  table->depth_max = depth_max + 2.0 * h;
   table->v0 = std::log(kTableDepthMin);
   table->dv = (std::log(table->depth_max) - table->v0) / (kTableColumns - 1);
 
+  // P(R0) at each column: between nodes ln P is linear (P ∝ δ⁴ in the first
+  // cell, where P(overlap start) = 0).
   table->ln_j.resize(static_cast<std::size_t>(kTableRows) * kTableColumns);
-  table->peak_range.resize(table->ln_j.size());
-  for (int i = 0; i < kTableRows; ++i) {
+  for (int i = 0; i < kTableRows && valid; ++i) {
     const std::vector<double>& p = rows[static_cast<std::size_t>(i)];
-    const double alpha = std::exp(table->u0 + i * table->du);
-    const double scale =
-        pulse.beta_per_alpha * alpha * std::exp(-2.0 * alpha * pulse.overlap_start_m);
-    double best = 0.0, best_range = pulse.overlap_start_m;
-    std::size_t node = 0;  // nodes <= R0 already in `best`
     for (int c = 0; c < kTableColumns; ++c) {
-      const double depth = std::exp(table->v0 + c * table->dv);
-      const double r0 = pulse.overlap_start_m + depth;
-      while (node + 1 < p.size() && (node + 1) * fine.step_m <= depth) {
-        ++node;
-        if (p[node] > best) {
-          best = p[node];
-          best_range = pulse.overlap_start_m + node * fine.step_m;
-        }
+      const double t_nodes = std::exp(table->v0 + c * table->dv) / h;
+      const std::size_t node = static_cast<std::size_t>(t_nodes);
+      if (node + 1 >= p.size()) {
+        valid = false;  // cannot happen: rows run a pulse length out
+        break;
       }
-      // P(R0) between nodes: ln P linear, or P ∝ δ⁴ in the first cell.
-      double at_r0 = 0.0;
-      if (node + 1 < p.size()) {
-        const double t = depth / fine.step_m - static_cast<double>(node);
-        if (node == 0) {
-          at_r0 = p[1] * std::pow(t, 4.0);
-        } else if (p[node] > 0.0 && p[node + 1] > 0.0) {
-          at_r0 = std::exp((1.0 - t) * std::log(p[node]) + t * std::log(p[node + 1]));
-        }
-      }
-      double value = best, range = best_range;
-      if (at_r0 > value) value = at_r0, range = r0;
-      const std::size_t row = static_cast<std::size_t>(i);
-      if (peak_ranges[row] <= r0 && peak_values[row] > value) {
-        value = peak_values[row];
-        range = peak_ranges[row];
-      }
-      const std::size_t index = row * kTableColumns + static_cast<std::size_t>(c);
-      table->ln_j[index] = static_cast<float>(std::log(value / scale));
-      table->peak_range[index] = static_cast<float>(range);
+      const double t = t_nodes - static_cast<double>(node);
+      const double at_r0 = node == 0 ? p[1] * std::pow(t, 4.0)
+                                     : std::exp((1.0 - t) * std::log(p[node]) +
+                                                t * std::log(p[node + 1]));
+      table->ln_j[static_cast<std::size_t>(i) * kTableColumns + static_cast<std::size_t>(c)] =
+          static_cast<float>(std::log(at_r0 / scales[static_cast<std::size_t>(i)]));
     }
   }
+  table->valid = valid;
   table_ = std::move(table);
 }
 
@@ -631,44 +672,47 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
   // or every row's peak (beyond it P can only be smaller, the medium ending).
   // A start s0 in (0, overlap start] scales f by e^{2α s0} and moves nothing.
   // Interpolation error vs Reference, measured over α 0.005 .. 5 1/m and
-  // R0 1 .. 150 m (lidar_medium_return_test): strength <= 0.3 % relative,
-  // range <= 0.02 m. (TODO(measure) filled in below.)
-  if (segments_in.size() == 1) {
+  // R0 1 .. 150 m (lidar_medium_return_test): strength <= 0.1 % relative
+  // (largest for R0 just below the peak, from the bilinear step in ln δ, and
+  // at α ≈ 5 1/m from the step in ln α), range <= 1 mm (R_peak(α) alone is
+  // interpolated).
+  if (segments_in.size() == 1 && table.valid) {
     const AlphaSegment& s = segments_in.front();
-    const double depth = hard_range_m - pulse.overlap_start_m;
     if (s.alpha >= kTableAlphaMin && s.alpha <= kTableAlphaMax && s.s0 <= pulse.overlap_start_m &&
         s.s1 > s.s0 && s.s1 >= std::min(hard_range_m, pulse.overlap_start_m + table.depth_max)) {
       const double fu = std::min((std::log(s.alpha) - table.u0) / table.du, kTableRows - 1.0);
       const int i = std::min(static_cast<int>(fu), kTableRows - 2);
       const double tu = fu - i;
-      int c = kTableColumns - 1;
-      double tv = 0.0;
+      const std::size_t row = static_cast<std::size_t>(i);
+      const auto lerp_u = [tu](double low, double high) { return (1.0 - tu) * low + tu * high; };
+      const double peak_range = lerp_u(table.peak_range[row], table.peak_range[row + 1]);
+      double ln_j = 0.0;
+      double range = hard_range_m;
       double power = 1.0;  // (δ / δ_min)⁴ below the first column
-      if (depth < table.depth_max) {
+      if (hard_range_m >= peak_range) {
+        ln_j = lerp_u(table.ln_j_peak[row], table.ln_j_peak[row + 1]);
+        range = peak_range;
+      } else {
+        const double depth = hard_range_m - pulse.overlap_start_m;
+        int c = 0;
+        double tv = 0.0;
         if (depth < kTableDepthMin) {
           const double ratio = depth / kTableDepthMin;
           power = (ratio * ratio) * (ratio * ratio);
-          c = 0;
         } else {
           const double fv = (std::log(depth) - table.v0) / table.dv;
           c = std::min(static_cast<int>(fv), kTableColumns - 2);
           tv = fv - c;
         }
+        const float* low = &table.ln_j[row * kTableColumns + static_cast<std::size_t>(c)];
+        const float* high = low + kTableColumns;
+        ln_j = lerp_u((1.0 - tv) * low[0] + tv * low[1], (1.0 - tv) * high[0] + tv * high[1]);
       }
-      const std::size_t i0 = static_cast<std::size_t>(i) * kTableColumns + static_cast<std::size_t>(c);
-      const std::size_t i1 = i0 + kTableColumns;
-      const std::size_t dc = tv > 0.0 ? 1 : 0;
-      const auto bilinear = [&](const std::vector<float>& f) {
-        const double low = (1.0 - tv) * f[i0] + tv * f[i0 + dc];
-        const double high = (1.0 - tv) * f[i1] + tv * f[i1 + dc];
-        return (1.0 - tu) * low + tu * high;
-      };
-      const double ln_j = bilinear(table.ln_j);
-      const double peak_range = std::min(bilinear(table.peak_range), hard_range_m);
       const double beta = pulse.beta_per_alpha * s.alpha;
-      const double value =
-          power * beta * std::exp(ln_j - 2.0 * s.alpha * (pulse.overlap_start_m - std::max(s.s0, 0.0)));
-      return {ReportedRange(pulse, peak_range), kPi * value};
+      const double value = power * beta *
+                           std::exp(ln_j - 2.0 * s.alpha *
+                                               (pulse.overlap_start_m - std::max(s.s0, 0.0)));
+      return {ReportedRange(pulse, range), kPi * value};
     }
   }
 

@@ -43,11 +43,13 @@ class CounterRandom {
   std::uint64_t U64(std::uint64_t i) const;
   // Uniform double in [0, 1) number i.
   double Uniform(std::uint64_t i) const;
-  // Standard normal deviate number i (Box-Muller on uniforms 2i and 2i + 1).
+  // Standard normal deviate number i (NormalPair(i).first).
   double Normal(std::uint64_t i) const;
-  // Two independent standard normal deviates from uniforms 2i and 2i + 1:
-  // both halves of the Box-Muller pair (first == Normal(i)), for hot loops
-  // that need two per item at the cost of one.
+  // Two independent standard normal deviates number i: the two 32-bit halves
+  // of U64(i) as uniforms, each through the inverse normal CDF (Acklam's
+  // approximation, relative error < 1.2e-9, tabulated to within 1e-5 for
+  // the central 97 %), for hot loops that need two per item at the cost of
+  // one hash.
   struct Pair {
     double first;
     double second;
