@@ -1,10 +1,12 @@
 // Benchmarks for sensors/lidar/src/medium_return.cpp
 //
 // MediumReturnModel::Evaluate per ray: the homogeneous table (fog from the
-// sensor, α and R0 varying over a cycle of 64 rays), and the running sums of
-// the general path (a smoke box ahead in clear air, two separate layers, a
-// smoke box inside fog as MediumState::Segments returns it, fog beginning
-// 3 m out). For scale, the medium query every such ray makes first:
+// sensor, α and R0 varying over a cycle of 64 rays; far targets, and near
+// ones short of the free peak, read from the cut-maximum table), and the
+// running sums of the general path (a smoke box ahead in clear air, two
+// separate layers, a smoke box inside fog as MediumState::Segments returns
+// it, fog beginning 3 m out, a target standing in a smoke box, where the
+// grid runs on to R0 + cτ_H/2). For scale, the medium query every such ray makes first:
 // MediumState::Segments through one box and through an empty state. The
 // time per iteration is the time per ray.
 #include <cmath>
@@ -45,6 +47,27 @@ void BM_Evaluate_HomogeneousFog(benchmark::State& state) {
   for (std::size_t k = 0; k < kRays; ++k) {
     const double r0 = 3.0 + 2.3 * static_cast<double>(k);
     rays.push_back({{{0.0, r0, 0.01 * std::pow(1.1, static_cast<double>(k % 40))}}, r0});
+  }
+  EvaluateLoop(state, rays);
+}
+
+// Fog or smoke from the sensor, α 0.05 .. 2.1 1/m, targets 1 .. 4.8 m away
+// (short of the free peak, about 4.1 .. 4.7 m).
+void BM_Evaluate_HomogeneousNearTarget(benchmark::State& state) {
+  std::vector<Ray> rays;
+  for (std::size_t k = 0; k < kRays; ++k) {
+    const double r0 = 1.0 + 0.06 * static_cast<double>(k);
+    rays.push_back({{{0.0, r0, 0.05 * std::pow(1.13, static_cast<double>(k % 31))}}, r0});
+  }
+  EvaluateLoop(state, rays);
+}
+
+// A smoke box [2, 8] m of α = 1, the target inside it 3 .. 6.2 m away.
+void BM_Evaluate_TargetInSmokeBox(benchmark::State& state) {
+  std::vector<Ray> rays;
+  for (std::size_t k = 0; k < kRays; ++k) {
+    const double r0 = 3.0 + 0.05 * static_cast<double>(k);
+    rays.push_back({{{2.0, 8.0, 1.0}}, r0});
   }
   EvaluateLoop(state, rays);
 }
@@ -123,10 +146,12 @@ void BM_Segments_Empty(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Evaluate_HomogeneousFog);
+BENCHMARK(BM_Evaluate_HomogeneousNearTarget);
 BENCHMARK(BM_Evaluate_SmokeBoxAhead);
 BENCHMARK(BM_Evaluate_TwoLayers);
 BENCHMARK(BM_Evaluate_SmokeBoxInFog);
 BENCHMARK(BM_Evaluate_FogFromThreeMetres);
+BENCHMARK(BM_Evaluate_TargetInSmokeBox);
 BENCHMARK(BM_Segments_OneBox);
 BENCHMARK(BM_Segments_Empty);
 

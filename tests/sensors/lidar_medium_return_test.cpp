@@ -4,8 +4,9 @@
 // written here; Evaluate (the table and the running-sum path) against
 // Reference; and the physics against hand computation. Notation as in
 // medium_return.h: L = cτ_H = 5.9958 m, β = 0.046 α / ln 20,
-// f(r) = β ξ(r) T²(r) / r², P(R) = ∫_{R-L}^{R} f(r) sin²(π (R - r)/L) dr,
-// strength = π max_{R <= R0} P, range = R* - L/2.
+// f(r) = β ξ(r) T²(r) / r² for r <= R0 (the medium cut at the target),
+// P(R) = ∫_{max(R-L, 0)}^{min(R, R0)} f(r) sin²(π (R - r)/L) dr,
+// strength = π max_{R <= R0 + L/2} P, range = R* - L/2 (in [0.9 m, R0]).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -33,14 +34,16 @@ const MediumReturnModel& Model() {
 }
 
 // Brute force, independent of medium_return.cpp: midpoint sums on a 1 mm
-// grid r_i = (i + ½) h with T² from the running optical depth, and
-// P(R_m) = h Σ f_i sin²(π (R_m - r_i) / L) at every node R_m = m h <= R0.
-// Segment edges must lie on the 1 mm grid (then the midpoint rule sees no
-// jump inside a cell); its error is then ~h² f''/24f per cell, and taking R
-// on nodes 1 mm apart costs at most ½ P''/P (h/2)² ≈ 1e-7 of the maximum.
+// grid r_i = (i + ½) h < R0 (the medium cut at R0) with T² from the running
+// optical depth, and P(R_m) = h Σ f_i sin²(π (R_m - r_i) / L) at every node
+// R_m = m h <= R0 + L/2. Segment edges and R0 must lie on the 1 mm grid
+// (then the midpoint rule sees no jump inside a cell); its error is then
+// ~h² f''/24f per cell, and taking R on nodes 1 mm apart costs at most
+// ½ P''/P (h/2)² ≈ 1e-7 of the maximum.
 SoftReturn BruteForce(const Segments& segments, double hard_range_m) {
   constexpr double h = 1e-3;
   const int cells = static_cast<int>(std::lround(hard_range_m / h));
+  const int nodes = static_cast<int>((hard_range_m + 0.5 * kPulseLength) / h);
   const int window = static_cast<int>(kPulseLength / h) + 1;
   std::vector<double> f(static_cast<std::size_t>(cells), 0.0);
   double depth = 0.0;  // ∫_0^{r_i - h/2} α
@@ -62,15 +65,15 @@ SoftReturn BruteForce(const Segments& segments, double hard_range_m) {
     kernel[static_cast<std::size_t>(d)] = s * s;
   }
   double best = 0.0, best_range = 0.0;
-  for (int m = 1; m <= cells; ++m) {
+  for (int m = 1; m <= nodes; ++m) {
     double p = 0.0;
-    for (int d = 0; d < window && m - 1 - d >= 0; ++d) {
+    for (int d = std::max(0, m - cells); d < window && m - 1 - d >= 0; ++d) {  // r_i < R0
       p += f[static_cast<std::size_t>(m - 1 - d)] * kernel[static_cast<std::size_t>(d)];
     }
     p *= h;
     if (p > best) best = p, best_range = m * h;
   }
-  return {std::max(0.0, best_range - 0.5 * kPulseLength), kPi * best};  // floored as documented
+  return {best_range - 0.5 * kPulseLength, kPi * best};
 }
 
 // ------------------------------------------------------------ (a) Reference
@@ -118,47 +121,85 @@ TEST(MediumReturnTest, ReferenceMatchesABruteForceDoubleSum) {
   const SoftReturn reference = Model().Reference(profile, 30.0);
   EXPECT_NEAR(reference.strength, brute.strength, 1e-4 * brute.strength);
   EXPECT_NEAR(reference.range_m, brute.range_m, 0.002);
-  // And with the hard target inside the near haze, where the maximum sits
-  // on the boundary R = R0 (2.5 m, so the range reads R0 - L/2 < 0 -> 0).
-  const SoftReturn brute_near = BruteForce(profile, 2.5);
-  const SoftReturn reference_near = Model().Reference(profile, 2.5);
-  EXPECT_NEAR(reference_near.strength, brute_near.strength, 1e-4 * brute_near.strength);
-  EXPECT_NEAR(reference_near.range_m, brute_near.range_m, 0.002);
+  // Near targets, where the maximum lies at R* in (R0, R0 + L/2] with the
+  // medium cut at R0: the target inside the near haze (2.5 m, the haze,
+  // dense layer and bank behind it hidden), dense smoke and a thin fog.
+  const auto expect_near = [](const Segments& segments, double r0) {
+    const SoftReturn brute_near = BruteForce(segments, r0);
+    const SoftReturn reference_near = Model().Reference(segments, r0);
+    EXPECT_NEAR(reference_near.strength, brute_near.strength, 1e-4 * brute_near.strength)
+        << "R0 " << r0;
+    EXPECT_NEAR(reference_near.range_m, brute_near.range_m, 0.002) << "R0 " << r0;
+    EXPECT_GT(reference_near.range_m, 0.9) << "R0 " << r0;  // no longer floored at 0
+  };
+  expect_near(profile, 2.5);
+  expect_near({{0.0, 3.0, 2.0}}, 3.0);
+  expect_near({{0.0, 1.5, 0.06}}, 1.5);
 }
 
 // ------------------------------------------------------------ (b) the table
 
-// In a fog from the sensor P rises to one peak, so the table holds the peak
-// (P_peak, R_peak) per α and P(R0) below it, and returns
-// P(min(R0, R_peak)) at min(R0, R_peak). It interpolates ln J linearly in
-// u = ln α (Δu = 0.103) and, below the peak, bilinearly in u and
+// In a fog from the sensor the free P (medium not cut) rises to one peak,
+// so the table holds the peak (P_peak, R_peak) per α, returned for
+// R0 >= R_peak, and below it the cut maximum M(R0) = max_R P with its R*
+// (R* in (R0, R_peak]). It interpolates ln J linearly in u = ln α
+// (Δu = 0.103) and, below the peak, ln J and R* bilinearly in u and
 // v = ln(R0 - 0.9 m) (Δv ≈ 0.03, ≈ 0.12 m in R0 at the peak). The bound
-// Δ²/8 · |∂² ln J| is ≈ 0.2 % in v at the peak (∂²/∂R² ln P ≈ -(2π/L)²
-// = -1.1/m²) and ≈ 0.1 % in u at α ≈ 5 1/m; measured ≤ 0.1 % over this
-// grid. The range is min(R0, R_peak) with only R_peak(α) interpolated:
-// measured ≤ 1 mm. Tolerances: 1 % and 0.01 m (the brief allowed 2 % and
-// 0.1 m; a kink-straddling interpolation of the range once erred by 4 cm).
+// Δ²/8 · |∂² ln J| is ≈ 0.1 % in u at α ≈ 5 1/m and smaller in v (M is C²
+// and flat at the peak); measured ≤ 0.085 % over α 0.005 .. 5 1/m and
+// R0 0.92 .. 150 m, range ≤ 0.6 mm (against Reference at 1 mm steps). The
+// tolerances, 0.2 % and 3 mm, leave room for Reference's range step here
+// (2 mm: ±1 mm).
+constexpr double kTableStrength = 2e-3;
+constexpr double kTableRange = 0.003;
+
+void ExpectTableMatchesReference(const Segments& fog, double r0) {
+  const SoftReturn table = Model().Evaluate(fog, r0);
+  const SoftReturn reference = Model().Reference(fog, r0);
+  ASSERT_GT(reference.strength, 0.0);
+  EXPECT_NEAR(table.strength, reference.strength, kTableStrength * reference.strength)
+      << "alpha " << fog[0].alpha << " R0 " << r0;
+  EXPECT_NEAR(table.range_m, reference.range_m, kTableRange)
+      << "alpha " << fog[0].alpha << " R0 " << r0;
+}
+
 TEST(MediumReturnTest, TableMatchesReferenceOverAlphaAndRange) {
   for (const double alpha : {0.005, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 5.0}) {
     for (const double r0 : {1.0, 1.5, 2.0, 3.0, 4.0, 4.5, 5.0, 8.0, 20.0, 50.0, 150.0}) {
-      const Segments fog{{0.0, r0, alpha}};
-      const SoftReturn table = Model().Evaluate(fog, r0);
-      const SoftReturn reference = Model().Reference(fog, r0);
-      EXPECT_NEAR(table.strength, reference.strength, 0.01 * reference.strength)
-          << "alpha " << alpha << " R0 " << r0;
-      EXPECT_NEAR(table.range_m, reference.range_m, 0.01) << "alpha " << alpha << " R0 " << r0;
+      ExpectTableMatchesReference({{0.0, r0, alpha}}, r0);
+    }
+  }
+}
+
+TEST(MediumReturnTest, TableMatchesReferenceForNearTargets) {
+  // Targets nearer than the free peak (R_peak ≈ 4.1 .. 4.7 m), where the
+  // maximum lies beyond R0, including R0 within the table's first column
+  // (δ < 1 cm, the thin-sheet scaling) and a fog running on behind the
+  // target (cut at R0 like one ending there).
+  for (const double alpha : {2.0, 0.5, 0.06}) {
+    for (const double r0 : {0.905, 0.93, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0}) {
+      ExpectTableMatchesReference({{0.0, r0, alpha}}, r0);
+      const SoftReturn beyond = Model().Evaluate({{0.0, 30.0, alpha}}, r0);
+      const SoftReturn ending = Model().Evaluate({{0.0, r0, alpha}}, r0);
+      EXPECT_EQ(beyond.strength, ending.strength) << "alpha " << alpha << " R0 " << r0;
+      EXPECT_EQ(beyond.range_m, ending.range_m) << "alpha " << alpha << " R0 " << r0;
     }
   }
 }
 
 TEST(MediumReturnTest, TableRangeFollowsATargetJustShortOfThePeak) {
-  // α = 2: R_peak = 4.122 m. A target short of it caps the maximum at R0,
-  // read at R0 - L/2; a target beyond it does not.
+  // α = 2: R_peak = 4.122 m. Under the old cap R <= R0 a target short of the
+  // peak read R0 - L/2; now the echo positions run on to R0 + L/2, and in
+  // dense smoke the medium the cut removes (r >= 4 m, where e^{-4r} is
+  // e^{-12} below its value at 1 m) changes the peak by 2e-10 (Reference),
+  // so every one of these targets reads the free peak's
+  // 4.122 - L/2 = 1.124 m, the table's R* for R0 < R_peak meeting R_peak
+  // without a step.
   for (const double r0 : {4.0, 4.07, 4.1, 4.12, 4.2, 6.0}) {
     const Segments smoke{{0.0, r0, 2.0}};
     const SoftReturn table = Model().Evaluate(smoke, r0);
-    EXPECT_NEAR(table.range_m, Model().Reference(smoke, r0).range_m, 0.005) << r0;
-    EXPECT_NEAR(table.range_m, std::min(r0, 4.122) - 0.5 * kPulseLength, 0.005) << r0;
+    EXPECT_NEAR(table.range_m, Model().Reference(smoke, r0).range_m, kTableRange) << r0;
+    EXPECT_NEAR(table.range_m, 4.122 - 0.5 * kPulseLength, 0.002) << r0;
   }
 }
 
@@ -168,10 +209,7 @@ TEST(MediumReturnTest, TableScalesAStartInsideTheOverlapGap) {
   // beyond every peak, changes nothing either. Same tolerances as above.
   for (const double alpha : {0.02, 1.0}) {
     const Segments fog{{0.5, 60.0, alpha}};
-    const SoftReturn table = Model().Evaluate(fog, 100.0);
-    const SoftReturn reference = Model().Reference(fog, 100.0);
-    EXPECT_NEAR(table.strength, reference.strength, 0.01 * reference.strength) << alpha;
-    EXPECT_NEAR(table.range_m, reference.range_m, 0.01) << alpha;
+    ExpectTableMatchesReference(fog, 100.0);
   }
 }
 
@@ -180,9 +218,9 @@ TEST(MediumReturnTest, TableScalesAStartInsideTheOverlapGap) {
 // The running sums integrate 0.2 m cells with second-order closed forms
 // (medium_return.cpp, Eq. (2)) and find the maximum between nodes with a
 // parabola. For the profiles below the error against Reference was measured
-// ≤ 1.3e-4 in strength and ≤ 1.3 mm in range: tolerances 2e-3 and 0.01 m.
-// Over 3000 random profiles (as in the last test) it reached 2.8e-4 and
-// 8 mm, where a flat maximum sits on a kink of P'' (a segment edge crossing
+// ≤ 1.3e-4 in strength and ≤ 1.3 mm in range (near targets in fog from the
+// sensor: ≤ 2.7e-4 and 0.9 mm): tolerances 2e-3 and 0.01 m. Over 3000
+// random profiles (as in the last test) it reached 2.5e-4 and 6.4 mm, where a flat maximum sits on a kink of P'' (a segment edge crossing
 // the window's end): there the parabola errs by ~h² ΔP''/8, and the range of
 // a flat maximum is loosely defined by nature (δR ≈ √(2 δP / |P''|)).
 constexpr double kGeneralStrength = 2e-3;
@@ -212,15 +250,31 @@ TEST(MediumReturnTest, GeneralPathMatchesReferenceForSeveralSegments) {
   ExpectGeneralMatchesReference({{1.5, 2.0, 0.2}, {40.0, 45.0, 3.0}}, 80.0);
 }
 
+TEST(MediumReturnTest, GeneralPathMatchesReferenceForNearTargets) {
+  // Fog from the sensor split in two so that Evaluate takes the running
+  // sums, the second segment running on behind the target (cut at R0), over
+  // the near targets of the table's test.
+  for (const double alpha : {2.0, 0.5, 0.06}) {
+    for (const double r0 : {0.93, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0}) {
+      ExpectGeneralMatchesReference({{0.0, 0.5 * r0, alpha}, {0.5 * r0, 30.0, alpha}}, r0);
+    }
+  }
+  // A smoke box the target stands 1 m inside, and one it stands 0.5 m
+  // inside, far out (the 0.5 m before the target reads about its middle,
+  // from R* ≈ 6.25 m + L/2, beyond R0).
+  ExpectGeneralMatchesReference({{2.0, 8.0, 1.0}}, 3.0);
+  ExpectGeneralMatchesReference({{6.0, 8.0, 1.0}}, 6.5);
+}
+
 TEST(MediumReturnTest, GeneralPathAgreesWithTheTable) {
   // The same homogeneous fog, split in two segments so that Evaluate takes
   // the running sums: both paths within their tolerances of each other.
   for (const double alpha : {0.01, 0.2, 3.0}) {
     const SoftReturn table = Model().Evaluate({{0.0, 80.0, alpha}}, 80.0);
     const SoftReturn general = Model().Evaluate({{0.0, 20.0, alpha}, {20.0, 80.0, alpha}}, 80.0);
-    EXPECT_NEAR(general.strength, table.strength, (0.01 + kGeneralStrength) * table.strength)
+    EXPECT_NEAR(general.strength, table.strength, (kTableStrength + kGeneralStrength) * table.strength)
         << alpha;
-    EXPECT_NEAR(general.range_m, table.range_m, 0.01 + kGeneralRange) << alpha;
+    EXPECT_NEAR(general.range_m, table.range_m, kTableRange + kGeneralRange) << alpha;
   }
 }
 
@@ -238,7 +292,8 @@ TEST(MediumReturnTest, RandomProfilesMatchReference) {
   // 0.05-30 m, gaps up to 10 m, R0 in [1, 100] m; uniform draws from the raw
   // mt19937 stream (its output is specified, unlike the distributions').
   // Tolerances from the sweep described above: 2e-3 and 0.03 m on the
-  // running sums, the table's 1 % and 0.01 m on single fogs from the sensor.
+  // running sums, the table's on single fogs from the sensor. Every range
+  // lies in [0.9 m, R0].
   std::mt19937 rng(3);
   const auto uniform = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
   for (int trial = 0; trial < 200; ++trial) {
@@ -255,8 +310,12 @@ TEST(MediumReturnTest, RandomProfilesMatchReference) {
     const SoftReturn soft = Model().Evaluate(profile, r0);
     const bool table = profile.size() == 1 && profile[0].s0 <= 0.9;
     EXPECT_NEAR(soft.strength, reference.strength,
-                (table ? 0.01 : kGeneralStrength) * reference.strength) << "trial " << trial;
-    EXPECT_NEAR(soft.range_m, reference.range_m, table ? 0.01 : 0.03) << "trial " << trial;
+                (table ? kTableStrength : kGeneralStrength) * reference.strength) << "trial " << trial;
+    EXPECT_NEAR(soft.range_m, reference.range_m, table ? kTableRange : 0.03) << "trial " << trial;
+    if (soft.strength > 0.0) {
+      EXPECT_LE(soft.range_m, r0) << "trial " << trial;
+      EXPECT_GE(soft.range_m, 0.9) << "trial " << trial;
+    }
   }
 }
 
@@ -284,6 +343,41 @@ TEST(MediumReturnTest, DenseSmokePeaksBetweenOneAndTwoMetres) {
   EXPECT_GT(soft.range_m, 1.0);
   EXPECT_LT(soft.range_m, 2.0);
   EXPECT_NEAR(soft.strength, 4.14e-4, 0.01 * 4.14e-4);
+}
+
+TEST(MediumReturnTest, NearWallInDenseSmokeReadsTheSmokesPeak) {
+  // A wall 3 m away in smoke of α = 2/m. Under the old cap R <= R0 the
+  // maximum sat on R = R0 = 3 m and read max(0, 3 - L/2) = 0, below any
+  // minimum range. With echo positions up to R0 + L/2 it is the free peak,
+  // R* ≈ 4.12 m (the medium the wall hides, r >= 3 m, lowers the peak by
+  // 7e-6, Reference), reading ≈ 1.12 m. The free peak by brute force
+  // (smoke to 8 m: its peak lies below 8 m, where the cut changes nothing),
+  // good to 1e-6 and 1 mm; tolerances the table's and general path's.
+  const SoftReturn free_peak = BruteForce({{0.0, 8.0, 2.0}}, 8.0);
+  EXPECT_NEAR(free_peak.range_m, 1.12, 0.01);
+  const SoftReturn table = Model().Evaluate({{0.0, 3.0, 2.0}}, 3.0);
+  EXPECT_NEAR(table.range_m, free_peak.range_m, kTableRange);
+  EXPECT_NEAR(table.strength, free_peak.strength, kTableStrength * free_peak.strength);
+  const SoftReturn general = Model().Evaluate({{0.0, 1.5, 2.0}, {1.5, 3.0, 2.0}}, 3.0);
+  EXPECT_NEAR(general.range_m, free_peak.range_m, kGeneralRange);
+  EXPECT_NEAR(general.strength, free_peak.strength, kGeneralStrength * free_peak.strength);
+}
+
+TEST(MediumReturnTest, ReportedRangeLiesBetweenTheOverlapStartAndTheTarget) {
+  // R* <= R0 + L/2 and P still rises below 0.9 m + L/2 (medium_return.h), so
+  // the range read lies in [0.9 m, R0] on both paths, for every target from
+  // just past the overlap start on.
+  for (const double alpha : {0.001, 0.06, 0.5, 2.0, 10.0, 50.0}) {
+    for (double r0 = 0.901; r0 < 12.0; r0 += 0.01) {
+      for (const SoftReturn& soft :
+           {Model().Evaluate({{0.0, r0, alpha}}, r0),
+            Model().Evaluate({{0.0, 0.5 * r0, alpha}, {0.5 * r0, r0, alpha}}, r0)}) {
+        ASSERT_GT(soft.strength, 0.0) << "alpha " << alpha << " R0 " << r0;
+        EXPECT_LE(soft.range_m, r0) << "alpha " << alpha << " R0 " << r0;
+        EXPECT_GE(soft.range_m, 0.9) << "alpha " << alpha << " R0 " << r0;
+      }
+    }
+  }
 }
 
 TEST(MediumReturnTest, ThinFogHidesBehindANearTargetButBeatsAFarOne) {

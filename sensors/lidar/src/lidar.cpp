@@ -116,6 +116,7 @@ struct Lidar::Impl {
   CounterRandom dropout, return_noise;
   std::unique_ptr<tbb::task_arena> arena;
   std::vector<RayPoints> results;  // per ray of the scan under way, reused
+  std::vector<LidarScanStats> block_stats;  // per block: counts, then the block's first point
   // Per-thread buffers of one block, reused across blocks and scans.
   struct Scratch {
     std::vector<RayQuery> queries = std::vector<RayQuery>(kBlockRays);
@@ -386,6 +387,8 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
   const int blocks = (n + kBlockRays - 1) / kBlockRays;
   std::vector<RayPoints>& results = s.results;
   results.resize(static_cast<std::size_t>(n));
+  std::vector<LidarScanStats>& block_stats = s.block_stats;
+  block_stats.assign(static_cast<std::size_t>(blocks), LidarScanStats{});
   const double period_s = ToSeconds(s.period);
   s.arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& r) {
@@ -443,34 +446,58 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
             p.return_index = static_cast<std::uint8_t>(k);
             out.labels[k] = ret.label;
           }
+          LidarScanStats& stats = block_stats[static_cast<std::size_t>(block)];
+          bool hard = false, soft = false, cover = false;
+          for (int k = 0; k < out.count; ++k) {
+            stats.intensity_sum += out.points[k].intensity;
+            hard |= out.labels[k] == ReturnLabel::kHardTarget;
+            soft |= out.labels[k] == ReturnLabel::kMedium;
+            cover |= out.labels[k] == ReturnLabel::kSensorCover;
+          }
+          stats.hard_returns += hard;
+          stats.medium_returns += soft;
+          stats.cover_returns += cover;
+          stats.points += out.count;
         }
       }
     });
   });
 
-  // Points in fire order, as a driver delivers them.
+  // Points in fire order, as a driver delivers them: each block's points
+  // start where the blocks before it end (sums in block order: the same
+  // bits for any thread count; intensities are whole numbers, so their sum
+  // is exact anyway).
   LabeledScan out;
   out.scan.t_start = t_start;
   out.scan.sensor = s.config.name;
-  out.scan.points.reserve(static_cast<std::size_t>(n));
-  out.labels.reserve(static_cast<std::size_t>(n));
   out.stats.rays = n;
-  for (int i = 0; i < n; ++i) {
-    const RayPoints& ray = results[static_cast<std::size_t>(i)];
-    bool hard = false, soft = false, cover = false;
-    for (int k = 0; k < ray.count; ++k) {
-      out.scan.points.push_back(ray.points[k]);
-      out.labels.push_back(ray.labels[k]);
-      out.stats.intensity_sum += ray.points[k].intensity;
-      hard |= ray.labels[k] == ReturnLabel::kHardTarget;
-      soft |= ray.labels[k] == ReturnLabel::kMedium;
-      cover |= ray.labels[k] == ReturnLabel::kSensorCover;
-    }
-    out.stats.hard_returns += hard;
-    out.stats.medium_returns += soft;
-    out.stats.cover_returns += cover;
+  std::vector<std::int64_t> first_point(static_cast<std::size_t>(blocks));
+  for (int b = 0; b < blocks; ++b) {
+    const LidarScanStats& stats = block_stats[static_cast<std::size_t>(b)];
+    first_point[static_cast<std::size_t>(b)] = out.stats.points;
+    out.stats.points += stats.points;
+    out.stats.hard_returns += stats.hard_returns;
+    out.stats.medium_returns += stats.medium_returns;
+    out.stats.cover_returns += stats.cover_returns;
+    out.stats.intensity_sum += stats.intensity_sum;
   }
-  out.stats.points = static_cast<std::int64_t>(out.scan.points.size());
+  out.scan.points.resize(static_cast<std::size_t>(out.stats.points));
+  out.labels.resize(static_cast<std::size_t>(out.stats.points));
+  s.arena->execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& r) {
+      for (int block = r.begin(); block != r.end(); ++block) {
+        auto at = static_cast<std::size_t>(first_point[static_cast<std::size_t>(block)]);
+        const int end = std::min(n, (block + 1) * kBlockRays);
+        for (int i = block * kBlockRays; i < end; ++i) {
+          const RayPoints& ray = results[static_cast<std::size_t>(i)];
+          for (int k = 0; k < ray.count; ++k, ++at) {
+            out.scan.points[at] = ray.points[k];
+            out.labels[at] = ray.labels[k];
+          }
+        }
+      }
+    });
+  });
   return out;
 }
 

@@ -1,7 +1,8 @@
 // Soft returns of a LiDAR pulse from an airborne medium, after Hahner et al.,
 // ICCV 2021 (DESIGN §3). See medium_return.h for the model and its units.
 //
-// With L = c τ_H, ω = 2π / L and f(r) = β(r) ξ(r) T²(r) / r², the soft return
+// With L = c τ_H, ω = 2π / L and f(r) = β(r) ξ(r) T²(r) / r² for r <= R0
+// (0 beyond: the medium is cut at the hard target), the soft return
 //   P(R) = ∫_{R-L}^{R} f(r) sin²(π (R - r) / L) dr
 // becomes, by sin²(x) = (1 - cos 2x) / 2 and cos ω(R - r) = Re e^{iωR} e^{-iωr},
 //   P(R) = ½ [ ∫_{R-L}^{R} f dr - Re( e^{iωR} ∫_{R-L}^{R} f e^{-iωr} dr ) ].      (1)
@@ -45,8 +46,10 @@ constexpr double kPi = std::numbers::pi;
 // and 1 mm (range) at 0.05 m cells and 5e-4 and 1.5 mm at 0.2 m, where a ray
 // costs a quarter as much. P between nodes is found by a parabola (P is
 // smooth on the scale L / 2π ≈ 1 m); over 3000 random profiles of 1-4
-// segments the worst was 2.8e-4 and 8 mm, at flat maxima on a kink of P''
-// (a segment edge crossing the window's end).
+// segments (α 0.005 .. 5 1/m, R0 1 .. 100 m, as in lidar_medium_return_test)
+// the worst was 2.5e-4 and 6.4 mm, at flat maxima on a kink of P'' (a
+// segment edge crossing the window's end); over fogs from the sensor split in
+// two, R0 0.92 .. 150 m, 2.7e-4 and 0.9 mm.
 constexpr double kGridStep = 0.2;  // m
 constexpr int kMaxWindowCells = 256;
 // Pieces on the overlap ramp are at most this long (g = ξ/r² curves most
@@ -62,15 +65,19 @@ constexpr int kStopCheckCells = 4;
 constexpr int kMaxSuffixSegments = 64;
 
 // The homogeneous table: rows log-spaced in α, columns log-spaced in
-// δ = R0 - overlap_start (P(R0) grows like δ⁴ near the overlap start, so ln P
-// is nearly linear in ln δ there). Sizes chosen from the measured
-// interpolation error (see Evaluate): 96 columns gave 0.28 %, 192 give 0.1 %
-// (98 KB of floats).
+// δ = R0 - overlap_start (the cut maximum grows like δ² near the overlap
+// start, so its ln is nearly linear in ln δ there). Sizes chosen from the
+// measured interpolation error (see Evaluate): 96 columns gave 0.11 %, 192
+// give 0.085 %, the rest being the step in α (two tables of 98 KB of
+// floats, ln J and R*).
 constexpr double kTableAlphaMin = 1e-4;  // 1/m; below, J is flat in α
 constexpr double kTableAlphaMax = 50.0;  // 1/m (MOR 6 cm)
 constexpr int kTableRows = 128;
 constexpr int kTableColumns = 192;
-constexpr double kTableDepthMin = 0.01;  // m: δ below it scales as δ⁴
+constexpr double kTableDepthMin = 0.01;  // m: δ below it, a sheet (see Evaluate)
+// The last column lies this far beyond the largest peak found on the
+// general grid (whose error is ~1 mm).
+constexpr double kTableDepthMargin = 0.02;  // m
 // The table's rows are integrated on a fine grid (L / 1200 ≈ 5 mm).
 constexpr int kTableWindowCells = 1200;
 constexpr double kTableRangeMax = 300.0;  // m: rows integrate at most this far
@@ -168,6 +175,31 @@ PieceMoments MomentsOf(double alpha, double omega, double d) {
   return m;
 }
 
+// One piece's share of the window integrals of Eq. (1), by Eq. (2):
+// β T²(x) [g A0 + g' A1 + ½ g'' A2] about the piece's midpoint m (g = ξ q,
+// q = 1/r², ξ'' = 0), and its phasor part times `at` = e^{-iω(x - origin)},
+// x the piece's start. beta_t2 = β T²(x).
+struct PieceIntegral {
+  double mass;    // ∫ f dr, 1/m²
+  Phasor phased;  // ∫ f e^{-iω(r - origin)} dr, 1/m²
+};
+inline PieceIntegral IntegratePiece(const Pulse& pulse, double beta_t2, double m,
+                                    const PieceMoments& moments, const Phasor& at) {
+  const double inv_m = 1.0 / m;
+  const double q = inv_m * inv_m;
+  const double dq = -2.0 * q * inv_m;
+  const double d2q = 6.0 * q * inv_m * inv_m;
+  const double xi = Overlap(pulse, m);
+  const double dxi = OverlapSlope(pulse, m);
+  const double g = xi * q;
+  const double dg = dxi * q + xi * dq;
+  const double d2g = 2.0 * dxi * dq + xi * d2q;
+  const Phasor z{g * moments.z0.re + dg * moments.z1.re + d2g * moments.z2.re,
+                 g * moments.z0.im + dg * moments.z1.im + d2g * moments.z2.im};
+  return {beta_t2 * (g * moments.m0 + dg * moments.m1 + d2g * moments.m2),
+          Scale(beta_t2, Mul(at, z))};
+}
+
 // n cells of step L / n per pulse length, and the phasors e^{-iω j h}.
 struct Grid {
   int cells_per_pulse = 0;
@@ -202,8 +234,9 @@ struct SweepPeak {
 
 // Where the sweep starts and what it integrates.
 struct SweepInput {
-  const AlphaSegment* segments;  // ordered, disjoint, α > 0
+  const AlphaSegment* segments;  // ordered, disjoint, α > 0, each with s0 < medium_end
   int segment_count;
+  double medium_end; // m: f = 0 beyond (R0: the hard target hides what is behind it)
   double r_start;    // m: first range with f > 0 (>= overlap start)
   double t2_start;   // T²(r_start)
   double origin;     // m: grid node 0 (<= r_start)
@@ -218,8 +251,10 @@ struct SweepInput {
 };
 
 // Evaluates P at the grid nodes y_j = origin + j h, j = 1 .. cells, by the
-// running sums of Eq. (1) over the cell integrals of Eq. (2), calling
-// visit(j, P_j). Stops when no later node can beat the best so far: for
+// running sums of Eq. (1) over the cell integrals of Eq. (2) (f = 0 beyond
+// medium_end), calling visit(j, P_j, c0, cz) with c0, cz the integrals of
+// cell j - 1 (the cell ending at y_j; ∫ f and ∫ f e^{-iω(r - origin)}, 0 in
+// the tail). Stops when no later node can beat the best so far: for
 // R' > R = y_j the part of P(R') from r <= R is at most the window's mass
 // ∫_{R-L}^{R} f (K <= 1), and with f(r) <= β_ahead T²(R) / r² beyond R
 // (ξ <= 1, T² non-increasing) the rest is at most
@@ -237,8 +272,10 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
   const Phasor* phase = grid.phase.data();
   const AlphaSegment* seg = in.segments;
 
+  // Segment ends as cut by medium_end.
+  const auto end_of = [&](int index) { return std::min(seg[index].s1, in.medium_end); };
   int k = 0;  // first segment not wholly behind the current position
-  while (k < in.segment_count && seg[k].s1 <= in.r_start) ++k;
+  while (k < in.segment_count && end_of(k) <= in.r_start) ++k;
   // β of segment `cached`, and the moments of a full cell of segment
   // `full_for` (m2 = A2/2 and z2 also times 3, i.e. (3/2) A2, for the
   // far-field form below), loaded when a full cell first needs them.
@@ -262,26 +299,13 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
   // equal pieces on the overlap ramp).
   PieceMoments piece{};
   double piece_alpha = -1.0, piece_length = -1.0;
-  // β T² [g A0 + g' A1 + ½ g'' A2] about the midpoint m (g = ξ q, q = 1/r²,
-  // ξ'' = 0), and its phasor part times `at`.
+  // Adds a piece about the midpoint m to the cell's integrals.
   const auto integrate = [&](double m, const PieceMoments& moments, const Phasor& at, double t2,
                              double& c0, Phasor& cz) {
-    const double inv_m = 1.0 / m;
-    const double q = inv_m * inv_m;
-    const double dq = -2.0 * q * inv_m;
-    const double d2q = 6.0 * q * inv_m * inv_m;
-    const double xi = Overlap(pulse, m);
-    const double dxi = OverlapSlope(pulse, m);
-    const double g = xi * q;
-    const double dg = dxi * q + xi * dq;
-    const double d2g = 2.0 * dxi * dq + xi * d2q;
-    const double w = beta * t2;
-    c0 += w * (g * moments.m0 + dg * moments.m1 + d2g * moments.m2);
-    const Phasor z{g * moments.z0.re + dg * moments.z1.re + d2g * moments.z2.re,
-                   g * moments.z0.im + dg * moments.z1.im + d2g * moments.z2.im};
-    const Phasor part = Scale(w, Mul(at, z));
-    cz.re += part.re;
-    cz.im += part.im;
+    const PieceIntegral part = IntegratePiece(pulse, beta * t2, m, moments, at);
+    c0 += part.mass;
+    cz.re += part.phased.re;
+    cz.im += part.phased.im;
   };
 
   double t2 = in.t2_start;  // T² at the end of the last integrated piece
@@ -297,8 +321,8 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
   bool has_after = false;
   bool exact = false;  // the best is a closed-form maximum at exact_range
   double exact_range = 0.0;
-  const auto record = [&](int node, double value) {
-    visit(node, value);
+  const auto record = [&](int node, double value, double c0, const Phasor& cz) {
+    visit(node, value, c0, cz);
     if (value > best) {
       best_node = node;
       best = value;
@@ -319,7 +343,7 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
     const double b = a + h;
     double c0 = 0.0;
     Phasor cz{};
-    if (seg[k].s0 <= a && b <= seg[k].s1 && a >= pulse.overlap_full_m && a >= in.r_start) {
+    if (seg[k].s0 <= a && b <= end_of(k) && a >= pulse.overlap_full_m && a >= in.r_start) {
       // A full cell in one segment past the overlap ramp (nearly all of
       // them): g = q, g' = -2q/m, g'' = 6q/m², so
       // g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - (3/2) A2 / m) / m].
@@ -331,7 +355,7 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
                       full.z0.im - 2.0 * inv_m * (full.z1.im - inv_m * z2_3.im)};
       cz = Scale(wq, Mul(phase[slot], gz));
       t2 *= full.decay;
-    } else if (seg[k].s0 <= a && b <= seg[k].s1 && a >= in.r_start &&
+    } else if (seg[k].s0 <= a && b <= end_of(k) && a >= in.r_start &&
                b <= pulse.overlap_full_m && h <= kRampPieceMax) {
       // A full cell on the overlap ramp.
       if (full_for != k) load_full(k);
@@ -344,14 +368,14 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
       Phasor at = phase[slot];
       if (x > a) at = Mul(at, Turn(pulse.omega * (x - a)));
       while (x < b) {
-        while (k < in.segment_count && seg[k].s1 <= x) ++k;
+        while (k < in.segment_count && end_of(k) <= x) ++k;
         if (k == in.segment_count || seg[k].s0 >= b) break;  // clear to the cell's end
         if (seg[k].s0 > x) {
           // A clear gap: T² unchanged, the phasor turns.
           at = Mul(at, Turn(pulse.omega * (seg[k].s0 - x)));
           x = seg[k].s0;
         }
-        double end = std::min(b, seg[k].s1);
+        double end = std::min(b, end_of(k));
         if (x < pulse.overlap_full_m) {
           end = std::min({end, pulse.overlap_full_m, x + kRampPieceMax});
         }
@@ -388,7 +412,7 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
 
     // Eq. (1) at node j + 1: e^{iω y} is the conjugate of phase[(j + 1) mod n].
     const Phasor& p = phase[slot];
-    record(j + 1, 0.5 * (w0 - (p.re * wz.re + p.im * wz.im)));
+    record(j + 1, 0.5 * (w0 - (p.re * wz.re + p.im * wz.im)), c0, cz);
 
     if (k == in.segment_count) {
       ++j;
@@ -490,7 +514,7 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
     slot = (slot + 1 == n) ? 0 : slot + 1;
     const Phasor& p = phase[slot];
     const int node_before = best_node;
-    record(j + 1, 0.5 * (w0 - (p.re * wz.re + p.im * wz.im)));
+    record(j + 1, 0.5 * (w0 - (p.re * wz.re + p.im * wz.im)), 0.0, Phasor{});
     if (best_node != node_before) exact = false;  // a later node won
   }
   SweepPeak peak{best_node, best, before, before2, after, has_after, exact, exact_range};
@@ -499,7 +523,7 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
 
 // Refines a peak by the parabola through the best node and its neighbours;
 // returns the range (m) and writes the value. A best node at the end of the
-// grid (R0, the maximum being on the boundary or just inside it) takes the
+// grid (of the longest grid: at R0 + L/2, its usual end, P falls) takes the
 // parabola through itself and the two nodes before when its vertex lies in
 // the last cell. Parabolas are exact for P near a smooth maximum up to
 // O(h² ΔP'') where a segment edge kinks P''.
@@ -549,40 +573,84 @@ double OpticalDepthTo(const std::vector<AlphaSegment>& segments, double r) {
   return depth;
 }
 
-double BetaMax(const Pulse& pulse, const std::vector<AlphaSegment>& segments) {
+// Largest β over the first `count` segments, 1/(m sr).
+double BetaMax(const Pulse& pulse, const AlphaSegment* segments, int count) {
   double alpha_max = 0.0;
-  for (const AlphaSegment& s : segments) alpha_max = std::max(alpha_max, s.alpha);
+  for (int k = 0; k < count; ++k) alpha_max = std::max(alpha_max, segments[k].alpha);
   return pulse.beta_per_alpha * alpha_max;
 }
 
-// Reported range: the peak's R less the pulse-peak delay cτ_H/2 (a hard
-// target's peak at R0 + cτ_H/2 reads R0), floored at 0.
-double ReportedRange(const Pulse& pulse, double peak_range_m) {
-  return std::max(0.0, peak_range_m - 0.5 * pulse.length_m);
+// Reported range: the peak's R* less the pulse-peak delay cτ_H/2 (a hard
+// target's peak at R0 + cτ_H/2 reads R0). R* lies in [overlap start + L/2,
+// R0 + L/2] (medium_return.h), so this lies in [overlap start, R0]; the
+// clamp only guards the ends against rounding.
+double ReportedRange(const Pulse& pulse, double peak_range_m, double hard_range_m) {
+  return std::clamp(peak_range_m - 0.5 * pulse.length_m, 0.0, hard_range_m);
+}
+
+// H(x) = 1 - e^{-x} (1 + x) = κ² ∫_0^δ u e^{-κu} du at x = κδ: the mass of a
+// sheet [0, δ] on the overlap ramp (ξ ∝ u) up to constants. The series
+// x²/2 - x³/3 + x⁴/8 below 1e-3, where the closed form cancels (its
+// relative error is 2ε/x).
+double SheetMass(double x) {
+  if (x < 1e-3) return x * x * (0.5 - x * (1.0 / 3.0 - x / 8.0));
+  const double em = std::expm1(-x);
+  return -em - x * (1.0 + em);
 }
 
 }  // namespace
 
-// The homogeneous table. In a fog from the sensor P(R) rises to one peak
-// P_peak at R_peak and falls after it (checked row by row when the table is
-// built), so max_{R <= R0} P = P(min(R0, R_peak)), reached at
-// min(R0, R_peak): the range is exact, and only P_peak(α), R_peak(α) (1D in
-// u = ln α) and P(R0) below the peak (2D in u and v = ln δ, δ = R0 -
-// overlap_start) are interpolated. Values are stored as
-// ln J = ln(P / (β e^{-2α overlap_start})): with the attenuation to the
-// overlap start and β ∝ α factored out, ln J is smooth in ln α (it tends to
-// a constant as α -> 0 and to -2 ln α plus a constant as α grows), and
-// P ∝ δ⁴ near the overlap start makes it nearly linear in ln δ there.
+// The homogeneous table. In a fog from the sensor the free response P(R)
+// (the medium not cut) rises to one peak P_peak at R_peak and falls after it
+// (checked row by row when the table is built). Cutting the medium at R0
+// leaves P_R0(R) = P(R) for R <= R0 and lowers it beyond (f >= 0), so
+//   R0 >= R_peak: max_R P_R0 = P_peak, reached at R_peak (nothing beyond R0
+//     can beat it, being at most P(R) <= P_peak);
+//   R0 <  R_peak: P_R0 still rises at R0 (dP_R0/dR = ∫ f K'(R - r) dr is
+//     continuous there and equals P'(R0) > 0, K = sin²(π u / L)), so the
+//     maximum M(R0) lies at some R* in (R0, R0 + L/2], where
+//       P_R0(R) = ∫_{R-L}^{R0} f(r) K(R - r) dr,
+//     a window whose top is fixed at R0 while its bottom moves on.
+// So P_peak(α), R_peak(α) are 1D in u = ln α, and M, R* below the peak are 2D
+// in u and v = ln δ, δ = R0 - overlap_start. At the junction the two meet
+// smoothly: with R0 = R_peak - Δ, the stationarity of P_R0 at R* reads
+// P''(R_peak) (R* - R_peak) ≈ f(R0) (π/L)² (R* - R0)², so
+// R* - R_peak = O(Δ²), and dM/dR0 = f(R0) K(R* - R0) -> 0 (M is even C²).
+// A row's neighbour can therefore be interpolated across its own peak: the
+// columns beyond a row's peak hold P_peak and R_peak.
+//
+// Building a row: one sweep of the free medium on the fine grid (nodes
+// y_j = overlap_start + j h) records P(y_j) and the prefix sums of the cell
+// integrals, S0_j = Σ_{m<j} ∫_{cell m} f and Sz_j = Σ_{m<j} ∫_{cell m}
+// f e^{-iω(r - y_0)}. For R0 in cell c = ⌊δ/h⌋ and j > c Eq. (1) becomes
+//   P_R0(y_j) = ½ [W0 - Re(e^{iω(y_j - y_0)} Wz)],
+//   W = S_c + ∫_{y_c}^{R0} - S_{max(j-n, 0)},
+// O(1) per node (the piece [y_c, R0] by Eq. (2)). R* moves smoothly with R0,
+// so a hill climb from the previous column's node finds the best node in a
+// few steps, refined by the parabola through it and its neighbours (5 mm
+// nodes: the parabola errs by ~h³ |P'''| / P, below 1e-7).
+//
+// Values are stored as ln J = ln(P / (β e^{-2α overlap_start})): with the
+// attenuation to the overlap start and β ∝ α factored out, ln J is smooth in
+// ln α (it tends to a constant as α -> 0 and to -2 ln α plus a constant as α
+// grows), and M ∝ δ² near the overlap start (a sheet on the linear ramp)
+// makes it nearly linear in ln δ there.
 struct MediumReturnModel::Table {
   Pulse pulse;
   Grid grid;  // general path
-  bool valid = false;  // every row rose to a single peak
+  bool valid = false;  // every row rose to a single peak, and the columns reach past it
   double u0 = 0.0, du = 0.0;
   double v0 = 0.0, dv = 0.0;
   double depth_max = 0.0;          // m: δ of the last column, beyond every row's peak
   std::vector<double> ln_j_peak;   // [row]: ln J of P_peak
   std::vector<double> peak_range;  // [row]: R_peak, m (unshifted)
-  std::vector<float> ln_j;         // [row * kTableColumns + column]: ln J of P(R0)
+  // Below the peak, side by side so that one lookup's four corners share
+  // two cache lines.
+  struct Cut {
+    float ln_j;     // ln J of M(R0)
+    float range_m;  // R*(R0), m (unshifted)
+  };
+  std::vector<Cut> cut;  // [row * kTableColumns + column]
 };
 
 MediumReturnModel::MediumReturnModel(const MediumReturnParams& params) : params_(params) {
@@ -592,70 +660,144 @@ MediumReturnModel::MediumReturnModel(const MediumReturnParams& params) : params_
   const int n_general =
       std::clamp(static_cast<int>(std::lround(pulse.length_m / kGridStep)), 8, kMaxWindowCells);
   table->grid = MakeGrid(pulse, n_general);
-
-  // One row per α: P at every node of the fine grid from the overlap start,
-  // at least a pulse length out (past every homogeneous peak, which lies
-  // within L/2 + 1 m of it) and on until nothing later can win.
-  const Grid fine = MakeGrid(pulse, kTableWindowCells);
-  const double h = fine.step_m;
-  std::vector<double> ring0(kTableWindowCells);
-  std::vector<Phasor> ring_z(kTableWindowCells);
+  const double r_s = pulse.overlap_start_m;
   table->u0 = std::log(kTableAlphaMin);
   table->du = (std::log(kTableAlphaMax) - table->u0) / (kTableRows - 1);
-  std::vector<std::vector<double>> rows(kTableRows);
-  table->ln_j_peak.resize(kTableRows);
-  table->peak_range.resize(kTableRows);
-  std::vector<double> scales(kTableRows);
-  bool valid = true;
+  const auto row_alpha = [&](int i) { return std::exp(table->u0 + i * table->du); };
+  // A row's free fog, swept on `grid` from the overlap start for at least a
+  // pulse length (past every homogeneous peak, which lies within L/2 + 1 m
+  // of it) and on until nothing later can win.
+  const auto row_input = [&](const AlphaSegment& fog, const Grid& grid) {
+    return SweepInput{&fog, 1, fog.s1, r_s, std::exp(-2.0 * fog.alpha * r_s), r_s,
+                      static_cast<int>((kTableRangeMax - r_s) / grid.step_m), kTableRangeMax,
+                      pulse.beta_per_alpha * fog.alpha, nullptr, 0, grid.cells_per_pulse};
+  };
+
+  // The columns must reach beyond every row's peak: locate the peaks first on
+  // the general grid (0.2 m cells, a few µs a row, good to ~1 mm), so that
+  // each row is then built and tabulated in one pass over buffers reused from
+  // row to row (keeping every row's sums would touch megabytes).
   double depth_max = 0.0;
-  for (int i = 0; i < kTableRows; ++i) {
-    const std::size_t row = static_cast<std::size_t>(i);
-    const double alpha = std::exp(table->u0 + i * table->du);
-    const AlphaSegment fog{0.0, 2.0 * kTableRangeMax, alpha};
-    SweepInput in{&fog, 1, pulse.overlap_start_m,
-                  std::exp(-2.0 * alpha * pulse.overlap_start_m), pulse.overlap_start_m,
-                  static_cast<int>((kTableRangeMax - pulse.overlap_start_m) / h), kTableRangeMax,
-                  pulse.beta_per_alpha * alpha, nullptr, 0, kTableWindowCells};
-    std::vector<double>& p = rows[row];
-    p.assign(1, 0.0);  // node 0: R = overlap start, P = 0
-    const SweepPeak peak = Sweep(pulse, fine, in, ring0.data(), ring_z.data(),
-                                 [&p](int, double value) { p.push_back(value); });
-    double peak_value = 0.0;
-    const double peak_range = RefinePeak(peak, pulse.overlap_start_m + peak.node * h, h,
-                                         kTableRangeMax, peak_value);
-    // Single peak: P never falls on the way up.
-    for (int m = 1; m < peak.node; ++m) {
-      if (p[static_cast<std::size_t>(m)] < p[static_cast<std::size_t>(m - 1)]) valid = false;
+  {
+    double ring0[kMaxWindowCells];
+    Phasor ring_z[kMaxWindowCells];
+    const double h = table->grid.step_m;
+    for (int i = 0; i < kTableRows; ++i) {
+      const AlphaSegment fog{0.0, 2.0 * kTableRangeMax, row_alpha(i)};
+      const SweepPeak peak = Sweep(pulse, table->grid, row_input(fog, table->grid), ring0,
+                                   ring_z, [](int, double, double, const Phasor&) {});
+      double value = 0.0;
+      const double peak_range = RefinePeak(peak, r_s + peak.node * h, h, kTableRangeMax, value);
+      depth_max = std::max(depth_max, peak_range - r_s);
     }
-    scales[row] = pulse.beta_per_alpha * alpha * std::exp(-2.0 * alpha * pulse.overlap_start_m);
-    table->ln_j_peak[row] = std::log(peak_value / scales[row]);
-    table->peak_range[row] = peak_range;
-    depth_max = std::max(depth_max, peak_range - pulse.overlap_start_m);
   }
-  // The last column lies a little beyond every row's peak, so that a row's
-  // neighbour still has P(R0) wherever R0 is below the row's own peak.
-  table->depth_max = depth_max + 2.0 * h;
+  // A margin for the coarse peaks' error; each fine peak is checked below.
+  table->depth_max = depth_max + kTableDepthMargin;
   table->v0 = std::log(kTableDepthMin);
   table->dv = (std::log(table->depth_max) - table->v0) / (kTableColumns - 1);
 
-  // P(R0) at each column: between nodes ln P is linear (P ∝ δ⁴ in the first
-  // cell, where P(overlap start) = 0).
-  table->ln_j.resize(static_cast<std::size_t>(kTableRows) * kTableColumns);
+  // One row per α on the fine grid: P at every node, and the prefix sums of
+  // the cell integrals; then M(R0) and R*(R0) at each column (see Table).
+  const int n = kTableWindowCells;
+  const Grid fine = MakeGrid(pulse, n);
+  const double h = fine.step_m;
+  std::vector<double> ring0(static_cast<std::size_t>(n));
+  std::vector<Phasor> ring_z(static_cast<std::size_t>(n));
+  std::vector<double> p;   // [j]: P(y_j)
+  std::vector<double> s0;  // [j]: S0_j
+  std::vector<Phasor> sz;  // [j]: Sz_j
+  const std::size_t entries = static_cast<std::size_t>(kTableRows) * kTableColumns;
+  table->ln_j_peak.resize(kTableRows);
+  table->peak_range.resize(kTableRows);
+  table->cut.resize(entries);
+  bool valid = true;
   for (int i = 0; i < kTableRows && valid; ++i) {
-    const std::vector<double>& p = rows[static_cast<std::size_t>(i)];
-    for (int c = 0; c < kTableColumns; ++c) {
-      const double t_nodes = std::exp(table->v0 + c * table->dv) / h;
-      const std::size_t node = static_cast<std::size_t>(t_nodes);
-      if (node + 1 >= p.size()) {
-        valid = false;  // cannot happen: rows run a pulse length out
+    const std::size_t row = static_cast<std::size_t>(i);
+    const double alpha = row_alpha(i);
+    const double beta = pulse.beta_per_alpha * alpha;
+    const AlphaSegment fog{0.0, 2.0 * kTableRangeMax, alpha};
+    p.assign(1, 0.0);  // node 0: R = overlap start, P = 0
+    s0.assign(1, 0.0);
+    sz.assign(1, Phasor{});
+    const SweepPeak peak =
+        Sweep(pulse, fine, row_input(fog, fine), ring0.data(), ring_z.data(),
+              [&](int, double value, double c0, const Phasor& cz) {
+                p.push_back(value);
+                s0.push_back(s0.back() + c0);
+                sz.push_back({sz.back().re + cz.re, sz.back().im + cz.im});
+              });
+    double peak_value = 0.0;
+    const double peak_range = RefinePeak(peak, r_s + peak.node * h, h, kTableRangeMax, peak_value);
+    // Single peak: P never falls on the way up. And the columns reach beyond it.
+    for (int m = 1; m < peak.node; ++m) {
+      if (p[static_cast<std::size_t>(m)] < p[static_cast<std::size_t>(m - 1)]) valid = false;
+    }
+    if (!(peak_range - r_s + h < table->depth_max)) valid = false;
+    const double scale = beta * std::exp(-2.0 * alpha * r_s);
+    table->ln_j_peak[row] = std::log(peak_value / scale);
+    table->peak_range[row] = peak_range;
+
+    int guess = 1;  // the last column's best node
+    for (int column = 0; column < kTableColumns && valid; ++column) {
+      const std::size_t at = row * kTableColumns + static_cast<std::size_t>(column);
+      const double depth = std::exp(table->v0 + column * table->dv);
+      const double r0 = r_s + depth;
+      if (r0 >= peak_range) {
+        table->cut[at] = {static_cast<float>(table->ln_j_peak[row]), static_cast<float>(peak_range)};
+        continue;
+      }
+      const int c = static_cast<int>(depth / h);                             // R0 in [y_c, y_c+1)
+      // The first node beyond R0 + L/2 (the maximum lies before it; the
+      // parabola may need it as a neighbour).
+      const int top = static_cast<int>((depth + 0.5 * pulse.length_m) / h) + 1;
+      if (static_cast<std::size_t>(c) + 1 >= p.size()) {
+        valid = false;  // cannot happen: R0 is below the peak, which the row runs past
         break;
       }
-      const double t = t_nodes - static_cast<double>(node);
-      const double at_r0 = node == 0 ? p[1] * std::pow(t, 4.0)
-                                     : std::exp((1.0 - t) * std::log(p[node]) +
-                                                t * std::log(p[node + 1]));
-      table->ln_j[static_cast<std::size_t>(i) * kTableColumns + static_cast<std::size_t>(c)] =
-          static_cast<float>(std::log(at_r0 / scales[static_cast<std::size_t>(i)]));
+      // W's top, S_c + ∫_{y_c}^{R0}, the piece split at the overlap knee.
+      double top_mass = s0[static_cast<std::size_t>(c)];
+      Phasor top_phased = sz[static_cast<std::size_t>(c)];
+      double x = r_s + c * h;
+      double t2 = std::exp(-2.0 * alpha * x);
+      Phasor phasor = fine.phase[static_cast<std::size_t>(c % n)];
+      while (x < r0) {
+        const double end = x < pulse.overlap_full_m ? std::min(r0, pulse.overlap_full_m) : r0;
+        const PieceMoments moments = MomentsOf(alpha, pulse.omega, end - x);
+        const PieceIntegral part =
+            IntegratePiece(pulse, beta * t2, 0.5 * (x + end), moments, phasor);
+        top_mass += part.mass;
+        top_phased.re += part.phased.re;
+        top_phased.im += part.phased.im;
+        t2 *= moments.decay;
+        phasor = Mul(phasor, moments.turn);
+        x = end;
+      }
+      const auto cut = [&](int j) {  // P_R0(y_j)
+        if (j <= c) return p[static_cast<std::size_t>(j)];
+        const std::size_t low = static_cast<std::size_t>(std::max(j - n, 0));
+        const double w0 = top_mass - s0[low];
+        const Phasor wz{top_phased.re - sz[low].re, top_phased.im - sz[low].im};
+        const Phasor& e = fine.phase[static_cast<std::size_t>(j % n)];  // e^{-iω(y_j - y_0)}
+        return 0.5 * (w0 - (e.re * wz.re + e.im * wz.im));
+      };
+      int j = std::clamp(guess, 1, top);
+      while (j < top && cut(j + 1) > cut(j)) ++j;
+      while (j > 1 && cut(j - 1) > cut(j)) --j;
+      guess = j;
+      double value = cut(j);
+      double r_star = r_s + j * h;
+      if (j < top) {
+        const double before = cut(j - 1), after = cut(j + 1);
+        const double curvature = before - 2.0 * value + after;
+        if (curvature < 0.0) {
+          const double offset = std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5);
+          value -= 0.25 * (before - after) * offset;
+          r_star += offset * h;
+        }
+      }
+      if (!(value > 0.0)) valid = false;  // cannot happen: the medium reaches R0 > overlap start
+      table->cut[at] = {static_cast<float>(std::log(value / scale)),
+                        static_cast<float>(std::min(r_star, r0 + 0.5 * pulse.length_m))};
     }
   }
   table->valid = valid;
@@ -669,13 +811,14 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
   if (segments_in.empty() || !(hard_range_m > pulse.overlap_start_m)) return {};
 
   // Homogeneous from the sensor: the table. Exact when the segment reaches R0
-  // or every row's peak (beyond it P can only be smaller, the medium ending).
-  // A start s0 in (0, overlap start] scales f by e^{2α s0} and moves nothing.
+  // (the cut) or every row's peak (then R0 is beyond the peak too, and
+  // P_peak is the answer whichever of the two cuts the medium). A start s0
+  // in (0, overlap start] scales f by e^{2α s0} and moves nothing.
   // Interpolation error vs Reference, measured over α 0.005 .. 5 1/m and
   // R0 1 .. 150 m (lidar_medium_return_test): strength <= 0.1 % relative
   // (largest for R0 just below the peak, from the bilinear step in ln δ, and
   // at α ≈ 5 1/m from the step in ln α), range <= 1 mm (R_peak(α) alone is
-  // interpolated).
+  // interpolated beyond the peak, R*(α, R0) bilinearly below it).
   if (segments_in.size() == 1 && table.valid) {
     const AlphaSegment& s = segments_in.front();
     if (s.alpha >= kTableAlphaMin && s.alpha <= kTableAlphaMax && s.s0 <= pulse.overlap_start_m &&
@@ -687,80 +830,110 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
       const auto lerp_u = [tu](double low, double high) { return (1.0 - tu) * low + tu * high; };
       const double peak_range = lerp_u(table.peak_range[row], table.peak_range[row + 1]);
       double ln_j = 0.0;
-      double range = hard_range_m;
-      double power = 1.0;  // (δ / δ_min)⁴ below the first column
+      double range = peak_range;
+      double power = 1.0;  // the sheet's mass relative to the first column's, below it
       if (hard_range_m >= peak_range) {
         ln_j = lerp_u(table.ln_j_peak[row], table.ln_j_peak[row + 1]);
-        range = peak_range;
       } else {
         const double depth = hard_range_m - pulse.overlap_start_m;
         int c = 0;
         double tv = 0.0;
+        double sheet = 1.0;  // δ / δ_min below the first column
         if (depth < kTableDepthMin) {
-          const double ratio = depth / kTableDepthMin;
-          power = (ratio * ratio) * (ratio * ratio);
+          // A sheet thinner than δ_min on the overlap ramp (0.1 m): at the
+          // best R, K = 1 - O((π δ / L)²) = 1 - 1e-5 across it, so M is its
+          // mass, β T²(r_s) / (w r_s²) ∫_0^δ u e^{-2αu} (r_s / (r_s + u))² du
+          // (w the ramp), and with (r_s / (r_s + u))² ≈ e^{-2u/r_s} (error
+          // (δ/r_s)² <= 1.2e-4) that is ∝ H(κδ), κ = 2α + 2/r_s. R* - L/2 is
+          // its centroid (K is symmetric about L/2), ≈ r_s + 2δ/3: scaled
+          // linearly from the first column.
+          const double kappa = 2.0 * s.alpha + 2.0 / pulse.overlap_start_m;
+          power = SheetMass(kappa * depth) / SheetMass(kappa * kTableDepthMin);
+          sheet = depth / kTableDepthMin;
         } else {
           const double fv = (std::log(depth) - table.v0) / table.dv;
           c = std::min(static_cast<int>(fv), kTableColumns - 2);
           tv = fv - c;
         }
-        const float* low = &table.ln_j[row * kTableColumns + static_cast<std::size_t>(c)];
-        const float* high = low + kTableColumns;
-        ln_j = lerp_u((1.0 - tv) * low[0] + tv * low[1], (1.0 - tv) * high[0] + tv * high[1]);
+        const Table::Cut* low = &table.cut[row * kTableColumns + static_cast<std::size_t>(c)];
+        const Table::Cut* high = low + kTableColumns;
+        ln_j = lerp_u((1.0 - tv) * low[0].ln_j + tv * low[1].ln_j,
+                      (1.0 - tv) * high[0].ln_j + tv * high[1].ln_j);
+        range = lerp_u((1.0 - tv) * low[0].range_m + tv * low[1].range_m,
+                       (1.0 - tv) * high[0].range_m + tv * high[1].range_m);
+        if (sheet < 1.0) {
+          const double centre = pulse.overlap_start_m + 0.5 * pulse.length_m;
+          range = centre + (range - centre) * sheet;
+        }
       }
       const double beta = pulse.beta_per_alpha * s.alpha;
       const double value = power * beta *
                            std::exp(ln_j - 2.0 * s.alpha *
                                                (pulse.overlap_start_m - std::max(s.s0, 0.0)));
-      return {ReportedRange(pulse, range), kPi * value};
+      return {ReportedRange(pulse, range, hard_range_m), kPi * value};
     }
   }
 
-  // General profile: the running sums of Eq. (1) on a grid ending at R0.
+  // General profile: the running sums of Eq. (1) with the medium cut at R0,
+  // on a grid ending at R0 + L/2 (beyond it P only falls).
   std::vector<AlphaSegment> scratch;
   const std::vector<AlphaSegment>& segments = CleanSegments(segments_in, scratch);
-  if (segments.empty()) return {};
+  // The segments starting before R0; the rest is hidden behind the target.
+  const int count = static_cast<int>(
+      std::partition_point(segments.begin(), segments.end(),
+                           [hard_range_m](const AlphaSegment& s) { return s.s0 < hard_range_m; }) -
+      segments.begin());
+  if (count == 0) return {};
   const double r_start = std::max(pulse.overlap_start_m, segments.front().s0);
-  const double r_end = std::min(segments.back().s1, hard_range_m);
+  const double r_end = std::min(segments[static_cast<std::size_t>(count - 1)].s1, hard_range_m);
   if (!(r_end > r_start)) return {};
   const Grid& grid = table.grid;
   const double h = grid.step_m;
-  // Nodes land on R0, or on the end of the longest grid when R0 is beyond it.
-  const double reach = std::min(hard_range_m, r_start + kMaxCells * h);
+  // Nodes land on R0 + L/2, or on the end of the longest grid when that is
+  // beyond it.
+  const double reach = std::min(hard_range_m + 0.5 * pulse.length_m, r_start + kMaxCells * h);
   const int cells = std::max(1, static_cast<int>(std::ceil((reach - r_start) / h)));
   const double origin = reach - cells * h;
   double beta_suffix_max[kMaxSuffixSegments];
-  const int suffix_count = std::min(static_cast<int>(segments.size()), kMaxSuffixSegments);
-  double beta_max = BetaMax(pulse, segments);
+  const int suffix_count = std::min(count, kMaxSuffixSegments);
+  const double beta_max = BetaMax(pulse, segments.data(), count);
   if (suffix_count > 0) {
-    double running = suffix_count < static_cast<int>(segments.size()) ? beta_max : 0.0;
+    double running = suffix_count < count ? beta_max : 0.0;
     for (int k = suffix_count - 1; k >= 0; --k) {
       running = std::max(running, pulse.beta_per_alpha * segments[static_cast<std::size_t>(k)].alpha);
       beta_suffix_max[k] = running;
     }
   }
-  SweepInput in{segments.data(), static_cast<int>(segments.size()), r_start,
+  SweepInput in{segments.data(), count, hard_range_m, r_start,
                 std::exp(-2.0 * OpticalDepthTo(segments, r_start)), origin, cells, r_end,
                 beta_max, beta_suffix_max, suffix_count};
   double ring0[kMaxWindowCells];
   Phasor ring_z[kMaxWindowCells];
-  const SweepPeak peak = Sweep(pulse, grid, in, ring0, ring_z, [](int, double) {});
+  const SweepPeak peak =
+      Sweep(pulse, grid, in, ring0, ring_z, [](int, double, double, const Phasor&) {});
   if (peak.node < 0) return {};
   double value = 0.0;
   const double range = RefinePeak(peak, origin + peak.node * h, h, reach, value);
-  return {ReportedRange(pulse, range), kPi * value};
+  return {ReportedRange(pulse, range, hard_range_m), kPi * value};
 }
 
 SoftReturn MediumReturnModel::Reference(const std::vector<AlphaSegment>& segments_in,
                                         double hard_range_m, double step_m) const {
   const Pulse& pulse = table_->pulse;
   step_m = std::max(step_m, 1e-5);
-  std::vector<AlphaSegment> scratch;
-  const std::vector<AlphaSegment>& segments = CleanSegments(segments_in, scratch);
-  if (segments.empty() || !(hard_range_m > pulse.overlap_start_m)) return {};
+  if (!(hard_range_m > pulse.overlap_start_m)) return {};
+  // The medium cut at R0.
+  std::vector<AlphaSegment> segments;
+  for (const AlphaSegment& s : segments_in) {
+    if (s.alpha > 0.0 && s.s1 > s.s0 && s.s0 < hard_range_m) {
+      segments.push_back({s.s0, std::min(s.s1, hard_range_m), s.alpha});
+    }
+  }
+  if (segments.empty()) return {};
   const double r_first = std::max(pulse.overlap_start_m, segments.front().s0);
   const double r_last = segments.back().s1;
-  if (!(hard_range_m > r_first) || !(r_last > r_first)) return {};
+  if (!(r_last > r_first)) return {};
+  const double range_end = hard_range_m + 0.5 * pulse.length_m;  // R <= R0 + L/2
 
   // Optical depth at each segment's start.
   std::vector<double> depth_at_start(segments.size());
@@ -777,8 +950,9 @@ SoftReturn MediumReturnModel::Reference(const std::vector<AlphaSegment>& segment
     return std::exp(-2.0 * tau);
   };
 
-  // P(R) by composite Simpson on each smooth piece of [R - L, R] (split at
-  // segment edges and the overlap knee), steps of at most step_m.
+  // P(R) by composite Simpson on each smooth piece of [R - L, R] that holds
+  // medium (split at segment edges, R0 among them, and the overlap knee),
+  // steps of at most step_m.
   std::vector<double> cuts;
   const auto soft = [&](double range) {
     const double lo = std::max(range - pulse.length_m, r_first);
@@ -800,7 +974,7 @@ SoftReturn MediumReturnModel::Reference(const std::vector<AlphaSegment>& segment
       const auto seg = std::find_if(segments.begin(), segments.end(), [mid](const AlphaSegment& s) {
         return s.s0 <= mid && mid < s.s1;
       });
-      if (seg == segments.end()) continue;  // clear gap
+      if (seg == segments.end()) continue;  // clear gap, or behind R0
       const double beta = pulse.beta_per_alpha * seg->alpha;
       const double t2_a = transmittance2(a);
       const auto integrand = [&](double r) {
@@ -817,16 +991,17 @@ SoftReturn MediumReturnModel::Reference(const std::vector<AlphaSegment>& segment
     return total;
   };
 
-  // Coarse scan every 0.05 m (P is smooth on the scale of L) until no later
-  // R can win: P(R') <= ∫_{R-L}^{r_last} f <= β_max T²(R-L) (1/(R-L) - 1/r_last).
-  const double beta_max = BetaMax(pulse, segments);
+  // Coarse scan every 0.05 m (P is smooth on the scale of L) up to R0 + L/2
+  // or until no later R can win:
+  // P(R') <= ∫_{R-L}^{r_last} f <= β_max T²(R-L) (1/(R-L) - 1/r_last).
+  const double beta_max = BetaMax(pulse, segments.data(), static_cast<int>(segments.size()));
   const double coarse = 0.05;
   double best = 0.0, best_range = r_first;
   for (double range = r_first + coarse;; range += coarse) {
-    const double r = std::min(range, hard_range_m);
+    const double r = std::min(range, range_end);
     const double value = soft(r);
     if (value > best) best = value, best_range = r;
-    if (r >= hard_range_m) break;
+    if (r >= range_end) break;
     const double from = std::max(r - pulse.length_m, r_first);
     const double bound = from < r_last ? beta_max * transmittance2(from) * (1.0 / from - 1.0 / r_last)
                                        : 0.0;
@@ -835,12 +1010,12 @@ SoftReturn MediumReturnModel::Reference(const std::vector<AlphaSegment>& segment
   if (!(best > 0.0)) return {};
   // Fine scan around the best coarse point.
   const double lo = std::max(best_range - coarse, r_first);
-  const double hi = std::min(best_range + coarse, hard_range_m);
+  const double hi = std::min(best_range + coarse, range_end);
   for (double range = lo; range <= hi; range += step_m) {
     const double value = soft(range);
     if (value > best) best = value, best_range = range;
   }
-  return {ReportedRange(pulse, best_range), kPi * best};
+  return {ReportedRange(pulse, best_range, hard_range_m), kPi * best};
 }
 
 }  // namespace gauntlet::sensors::lidar_internal
