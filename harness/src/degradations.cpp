@@ -92,6 +92,10 @@ std::string CheckSector(const DegradationEvent& event) {
   if (event.params.at("el_to_deg") <= event.params.at("el_from_deg")) {
     return "el_to_deg must be > el_from_deg";
   }
+  const double span = event.params.at("az_to_deg") - event.params.at("az_from_deg");
+  if (std::remainder(span, 360.0) == 0.0 && span != 360.0) {
+    return "az_to_deg must differ from az_from_deg (mod 360); the whole circle is -180 to 180";
+  }
   return "";
 }
 
@@ -178,21 +182,26 @@ sensors::Medium BuildMedium(const Scenario& scenario) {
   return sensors::Medium(std::move(volumes));
 }
 
-sensors::LidarOcclusion LidarOcclusionAt(const Scenario& scenario, double t_s) {
-  sensors::LidarOcclusion o;
-  double kept = 1.0;  // probability a ray survives every blackout
+sensors::LidarOcclusionSchedule LidarOcclusionScheduleOf(const Scenario& scenario) {
+  sensors::LidarOcclusionSchedule schedule;
   for (const auto& e : scenario.degradations) {
-    if (!Active(e, t_s)) continue;
+    sensors::LidarOcclusion o;
     if (e.type == "lidar_mask") {
       o.covers.push_back({SectorOf(e), e.params.at("range_m"), e.params.at("reflectivity")});
     } else if (e.type == "lidar_dirt") {
       o.dirt.push_back({SectorOf(e), e.params.at("transmission")});
     } else if (e.type == "lidar_blackout") {
-      kept *= 1.0 - e.params.at("probability");
+      o.dropout_probability = e.params.at("probability");
+    } else {
+      continue;
     }
+    schedule.entries.push_back({FromSeconds(e.from_s), FromSeconds(e.to_s), std::move(o)});
   }
-  o.dropout_probability = 1.0 - kept;
-  return o;
+  return schedule;
+}
+
+sensors::LidarOcclusion LidarOcclusionAt(const Scenario& scenario, double t_s) {
+  return LidarOcclusionScheduleOf(scenario).At(FromSeconds(t_s));
 }
 
 }  // namespace gauntlet::harness

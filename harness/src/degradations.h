@@ -22,7 +22,11 @@ sensors::MediumVolume MediumVolumeOf(const DegradationEvent& event);
 // Every smoke and fog volume of the scenario, with its time profile.
 sensors::Medium BuildMedium(const Scenario& scenario);
 
-// Covers, dirt and blackouts of the events active at t (from_s <= t < to_s).
+// Covers, dirt and blackouts of the scenario's events, each over its
+// [from_s, to_s).
+sensors::LidarOcclusionSchedule LidarOcclusionScheduleOf(const Scenario& scenario);
+
+// The occlusion of the events active at t (from_s <= t < to_s).
 sensors::LidarOcclusion LidarOcclusionAt(const Scenario& scenario, double t_s);
 
 }  // namespace gauntlet::harness

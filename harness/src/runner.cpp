@@ -218,7 +218,8 @@ std::vector<LidarRig> MakeLidars(const Scenario& scenario, const sim::Simulation
 // Adds the physics sample at t to every LiDAR; casts each scan whose sweep
 // is complete into `pending` (and `staging` when recording).
 void StepLidars(std::vector<LidarRig>& rigs, const sim::Simulation& sim, const GroundTruthState& truth,
-                const Scenario& scenario, const sensors::Medium& medium, const fs::path& staging,
+                const sensors::Medium& medium, const sensors::LidarOcclusionSchedule& occlusion,
+                const fs::path& staging,
                 std::vector<PendingScan>& pending, std::vector<LidarScanRecord>& records) {
   for (std::size_t r = 0; r < rigs.size(); ++r) {
     LidarRig& rig = rigs[r];
@@ -229,8 +230,7 @@ void StepLidars(std::vector<LidarRig>& rigs, const sim::Simulation& sim, const G
     rig.motion.push_back(std::move(sample));
     const Timestamp end = rig.start + rig.lidar->period();
     if (truth.t < end) continue;
-    sensors::LabeledScan scan = rig.lidar->Scan(rig.index, rig.start, rig.motion, medium,
-                                                LidarOcclusionAt(scenario, ToSeconds(rig.start)));
+    sensors::LabeledScan scan = rig.lidar->Scan(rig.index, rig.start, rig.motion, medium, occlusion);
     records.push_back({r, rig.start, scan.stats});
     if (!staging.empty()) {
       std::vector<std::uint8_t> labels(scan.labels.size());
@@ -252,6 +252,10 @@ sensors::LidarScanStats StatsOf(const reports::PcdScan& pcd, const sensors::Lida
   sensors::LidarScanStats stats;
   stats.rays = lidar.RaysPerScan();
   for (std::size_t i = 0; i < pcd.labels.size(); ++i) {
+    if (pcd.labels[i] > static_cast<std::uint8_t>(sensors::ReturnLabel::kSensorCover)) {
+      throw InputError("a recorded scan of " + lidar.name + ": label = " + std::to_string(pcd.labels[i]) +
+                       " at point " + std::to_string(i) + ": must be 0 (hard), 1 (medium) or 2 (cover)");
+    }
     const auto label = static_cast<sensors::ReturnLabel>(pcd.labels[i]);
     stats.hard_returns += label == sensors::ReturnLabel::kHardTarget;
     stats.medium_returns += label == sensors::ReturnLabel::kMedium;
@@ -262,7 +266,7 @@ sensors::LidarScanStats StatsOf(const reports::PcdScan& pcd, const sensors::Lida
   return stats;
 }
 
-// Feeds the pending scans that arrive before `t` to the estimators.
+// Feeds the pending scans that arrive at or before `t` to the estimators.
 void DeliverScans(std::vector<PendingScan>& pending, Timestamp t, EstimatorBank& bank) {
   std::stable_sort(pending.begin(), pending.end(),
                    [](const PendingScan& a, const PendingScan& b) { return a.arrival < b.arrival; });
@@ -293,6 +297,7 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
   const auto steps = static_cast<std::int64_t>(std::llround(scenario.duration_s * scenario.physics_rate_hz));
   std::vector<LidarRig> lidars = MakeLidars(scenario, sim, seed);
   const sensors::Medium medium = BuildMedium(scenario);
+  const sensors::LidarOcclusionSchedule occlusion = LidarOcclusionScheduleOf(scenario);
   std::vector<PendingScan> pending;
 
   SeedRun run;
@@ -315,7 +320,7 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
     const sim::SimSample sample = sim.Step();
     // LiDAR sweeps end within the run (a scan ending after it is not cast).
     if (sample.truth.t <= FromSeconds(scenario.duration_s)) {
-      StepLidars(lidars, sim, sample.truth, scenario, medium, staging, pending, run.lidar_scans);
+      StepLidars(lidars, sim, sample.truth, medium, occlusion, staging, pending, run.lidar_scans);
     }
     if (k % imu_every == 0) centre_truth = sample.truth;
     window.push_back(sample);
@@ -340,9 +345,10 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
       run.context = ContextFromJson(ContextJson(MakeContext(imu_config, sim.X_BI(), centre_truth)));
       bank.emplace(scenario.estimators, run.context, run.truth.capacity());
     }
-    // Scans that arrived before this IMU sample go first (timestamp order).
-    DeliverScans(pending, centre_truth.t - 1, *bank);
     run.imu.push_back(imu.Measure(centre_truth.t, w_mean, f_mean));
+    // Scans that arrived before this IMU sample's stamp go first (timestamp
+    // order, on the stamps the estimators see, as a replay orders them).
+    DeliverScans(pending, run.imu.back().t - 1, *bank);
     run.truth.push_back(centre_truth);
     bank->AddImu(run.imu.back());
     if (progress != nullptr) progress->fetch_add(imu_every, std::memory_order_relaxed);
@@ -773,6 +779,14 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
                        "sensor metric " + a.metric + " belongs to no estimator");
     }
   }
+  // LiDAR events need a LiDAR to act on.
+  for (std::size_t i = 0; i < scenario.degradations.size(); ++i) {
+    const DegradationEvent& e = scenario.degradations[i];
+    if (e.type.rfind("lidar_", 0) == 0 && scenario.sensors.lidars.empty()) {
+      throw InputError(e.where, "degradations[" + std::to_string(i) + "].type", e.type,
+                       "the scenario has no LiDAR (sensors.lidar)");
+    }
+  }
   const auto wall_start = std::chrono::steady_clock::now();
   std::vector<SeedRun> runs(static_cast<std::size_t>(scenario.seeds));
   std::atomic<std::int64_t> done{0};
@@ -798,6 +812,7 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
     std::atomic<int> next{0};
     std::mutex error_mutex;
     std::string first_error;
+    bool input_error = false;
     const int threads = std::clamp(options.threads, 1, scenario.seeds);
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t) {
@@ -811,6 +826,9 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
             std::lock_guard<std::mutex> lock(error_mutex);
             if (first_error.empty()) {
               first_error = "seed " + std::to_string(scenario.seed + static_cast<std::uint64_t>(i)) + ": " + e.what();
+              // Bad input found while building a seed (an unknown mount site)
+              // stays bad input.
+              input_error = dynamic_cast<const InputError*>(&e) != nullptr;
             }
             next = scenario.seeds;
           }
@@ -818,6 +836,7 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
       });
     }
     for (auto& t : pool) t.join();
+    if (input_error) throw InputError(scenario.name + ": " + first_error);
     if (!first_error.empty()) throw RunError(scenario.name + ": " + first_error);
   });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -927,7 +946,7 @@ reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
         const std::string stem = entry.path().stem().string();
         Timestamp t = 0;
         const auto [end, parse] = std::from_chars(stem.data(), stem.data() + stem.size(), t);
-        if (parse != std::errc() || end != stem.data() + stem.size()) {
+        if (parse != std::errc() || end != stem.data() + stem.size() || std::to_string(t) != stem) {
           throw InputError(entry.path().string() + ": the file name must be the scan's start time in ns");
         }
         recorded.push_back({t + period, t, l, entry.path()});

@@ -969,6 +969,17 @@ sensors::LidarConfig ReadLidar(const Value& v, const std::string& path, const st
       lidar.*field.member = ReadNumber(*value, m.PathOf(field.key), field.range);
     }
   }
+  // Fields of the other scan pattern would be ignored: they are errors.
+  const bool rosette = lidar.pattern == sensors::ScanPattern::kRosette;
+  for (const char* key : {"elevations_deg", "columns", "beam_fire_interval_s", "rosette_points_per_s",
+                          "rosette_fov_deg"}) {
+    const bool rosette_key = std::string_view(key).rfind("rosette_", 0) == 0;
+    if (const Value* value = m.Find(key); value != nullptr && rosette_key != rosette) {
+      Fail(*value, m.PathOf(key),
+           std::string("applies to ") + (rosette ? "spinning" : "rosette") + " LiDARs only; preset " +
+               preset_name + " is a " + (rosette ? "rosette" : "spinning") + " one");
+    }
+  }
   lidar.Validate(v.where, path);
   return lidar;
 }
@@ -1485,7 +1496,13 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
         lidar["elevations_deg"] = l.elevations_deg;
         lidar["columns"] = l.columns;
       }
-      for (const LidarNumberField& field : kLidarNumberFields) lidar[field.key] = l.*field.member;
+      const bool rosette = l.pattern == sensors::ScanPattern::kRosette;
+      for (const LidarNumberField& field : kLidarNumberFields) {
+        const std::string_view key = field.key;
+        const bool rosette_key = key.rfind("rosette_", 0) == 0;
+        if ((rosette_key && !rosette) || (key == "beam_fire_interval_s" && rosette)) continue;
+        lidar[field.key] = l.*field.member;
+      }
       lidars.push_back(lidar);
     }
     j["sensors"]["lidar"] = lidars;

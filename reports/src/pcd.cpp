@@ -1,5 +1,6 @@
 #include "gauntlet/reports/pcd.h"
 
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -76,15 +77,23 @@ void WritePcd(const std::filesystem::path& path, const LidarScan& scan,
   }
   std::filesystem::create_directories(path.parent_path());
   const std::filesystem::path tmp = path.string() + ".tmp";
+  std::error_code ec;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out.write(head.data(), static_cast<std::streamsize>(head.size()));
     out.write(body.data(), static_cast<std::streamsize>(body.size()));
-    if (!out) throw RunError(tmp.string() + ": cannot write");
+    out.close();  // flushes: a full disk shows here
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw RunError(tmp.string() + ": cannot write");
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw RunError(path.string() + ": cannot rename " + tmp.string() + ": " + ec.message());
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw RunError(path.string() + ": cannot rename " + tmp.string() + ": " + ec.message());
+  }
 }
 
 PcdScan ReadPcd(const std::filesystem::path& path) {
@@ -121,10 +130,12 @@ PcdScan ReadPcd(const std::filesystem::path& path) {
     }
   }
   std::size_t points = 0;
-  try {
-    points = std::stoull(need("POINTS")[0]);
-  } catch (const std::exception&) {
-    Bad(path, "POINTS", need("POINTS")[0], "must be a whole number");
+  {
+    const std::string& text = need("POINTS")[0];
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), points);
+    if (ec != std::errc() || end != text.data() + text.size()) {
+      Bad(path, "POINTS", text, "must be a whole number >= 0");
+    }
   }
   // Offsets of the known fields (-1: absent or of another type).
   std::map<std::string, int> offset;
@@ -146,6 +157,15 @@ PcdScan ReadPcd(const std::filesystem::path& path) {
   }
   for (const char* axis : {"x", "y", "z"}) {
     if (!offset.count(axis)) Bad(path, "FIELDS", axis, "x, y and z must be float32 fields");
+  }
+  // The body must hold every point before anything is allocated for it.
+  const std::streampos body_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto available = static_cast<std::size_t>(in.tellg() - body_start);
+  in.seekg(body_start);
+  if (points > available / static_cast<std::size_t>(record)) {
+    Bad(path, "POINTS", std::to_string(points),
+        "the file holds " + std::to_string(available / static_cast<std::size_t>(record)) + " complete points");
   }
   std::string body(points * static_cast<std::size_t>(record), '\0');
   in.read(body.data(), static_cast<std::streamsize>(body.size()));

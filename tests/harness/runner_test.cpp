@@ -385,5 +385,27 @@ TEST_F(RunScenarioTest, SecondLidarLeavesFirstUnchanged) {
   EXPECT_EQ(FilesUnder(two / "sensors" / "lidar1").size(), 24u);  // 20 Hz
 }
 
+// Input that only the run can check is still bad input (InputError, exit
+// 2): a mount the platform lacks, LiDAR events without a LiDAR.
+TEST_F(RunScenarioTest, LidarInputErrorsStayInputErrors) {
+  Scenario bad_mount = LidarScenario(false);
+  bad_mount.sensors.lidars[0].mount = "roof";
+  try {
+    RunScenario(bad_mount, TheCatalog(), Options(OutDir("mount")));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("mount = roof: the ugv has no such mount site"));
+  }
+  Scenario no_lidar = LidarScenario(false);
+  no_lidar.sensors.lidars.clear();
+  no_lidar.expect.clear();
+  try {
+    RunScenario(no_lidar, TheCatalog(), Options(OutDir("none")));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("degradations[1].type = lidar_mask: the scenario has no LiDAR"));
+  }
+}
+
 }  // namespace
 }  // namespace gauntlet::harness

@@ -87,6 +87,11 @@ TEST(ScenarioLidarTest, ErrorsNameFileLineFieldValueAndRule) {
             "rosette_fov_deg, min_range_m, max_range_m, range_noise_m, intensity_scale, detection_threshold, "
             "receiver_noise, medium_range_jitter_m, dropout_probability, default_reflectivity");
   EXPECT_THAT(ErrorOf("sensors:\n  lidar: [{name: a}, {name: a}]\n"), HasSubstr("duplicate sensor name a"));
+  EXPECT_EQ(ErrorOf("sensors:\n  lidar: {preset: livox_rosette, columns: 512}\n"),
+            "s.yaml:8:43: sensors.lidar.columns = 512: applies to spinning LiDARs only; preset "
+            "livox_rosette is a rosette one");
+  EXPECT_THAT(ErrorOf("sensors:\n  lidar: {preset: livox_rosette, rosette_points_per_s: 3e10}\n"),
+              HasSubstr("sensors.lidar.rosette_points_per_s = 30000000000: at most 4,000,000 points per scan"));
   EXPECT_THAT(ErrorOf("sensors:\n  lidar: {reflectivity: {wood: 2}}\n"),
               HasSubstr("sensors.lidar.reflectivity.wood = 2: must be in [0, 1]"));
 }
@@ -124,9 +129,11 @@ TEST(ScenarioLidarTest, DegradationRulesAreChecked) {
   EXPECT_EQ(ErrorOf("degradations:\n  - {type: smoke, from_s: 0, to_s: 5, alpha_per_m: 1, center_m: [1, 2]}\n"),
             "s.yaml:8:65: degradations[0].center_m = [1, 2]: must be a list of 3 numbers [x, y, z]");
   EXPECT_THAT(ErrorOf("degradations:\n  - {type: smoke, from_s: 0, to_s: 5, alpha_per_m: 1, ramp_in_s: 3, ramp_out_s: 3}\n"),
-              HasSubstr("ramp"));
+              HasSubstr("ramp_in_s + ramp_out_s"));
   EXPECT_THAT(ErrorOf("degradations:\n  - {type: lidar_mask, from_s: 0, to_s: 5, el_from_deg: 10, el_to_deg: 0}\n"),
               HasSubstr("el_to_deg must be > el_from_deg"));
+  EXPECT_THAT(ErrorOf("degradations:\n  - {type: lidar_mask, from_s: 0, to_s: 5, az_from_deg: 30, az_to_deg: 30}\n"),
+              HasSubstr("az_to_deg must differ from az_from_deg"));
   EXPECT_THAT(ErrorOf("degradations:\n  - {type: lidar_dirt, from_s: 0, to_s: 5}\n"),
               HasSubstr("s.yaml:8:5: degradations[0].transmission: is required by degradation type lidar_dirt"));
 }
@@ -158,6 +165,7 @@ degradations:
   - {type: fog, from_s: 1, to_s: 9, visibility_m: 40, wind_mps: [1, 0, 0]}
 )");
   const Scenario again = ParseScenario(ScenarioToJson(s).dump(), "again.json", TheCatalog());
+  EXPECT_EQ(ScenarioToJson(again).dump(), ScenarioToJson(s).dump());
   ASSERT_EQ(again.sensors.lidars.size(), 2u);
   EXPECT_EQ(again.sensors.lidars[0].columns, 900);
   EXPECT_EQ(again.sensors.lidars[0].elevations_deg, s.sensors.lidars[0].elevations_deg);

@@ -57,12 +57,19 @@ TEST(PcdTest, RoundTripIsExactAndTheHeaderIsPcl07) {
   ASSERT_EQ(back.scan.points.size(), 3u);
   EXPECT_EQ(back.labels, labels);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(std::memcmp(&back.scan.points[i], &scan.points[i], sizeof(LidarPoint)), 0) << i;
+    const LidarPoint &a = back.scan.points[i], &b = scan.points[i];
+    EXPECT_EQ(a.x, b.x) << i;
+    EXPECT_EQ(a.y, b.y) << i;
+    EXPECT_EQ(a.z, b.z) << i;
+    EXPECT_EQ(a.intensity, b.intensity) << i;
+    EXPECT_EQ(a.t, b.t) << i;
+    EXPECT_EQ(a.ring, b.ring) << i;
+    EXPECT_EQ(a.return_index, b.return_index) << i;
   }
   EXPECT_FALSE(fs::exists(dir / "a.pcd.tmp"));
 }
 
-// A PCD of other tools: x y z only, other fields and a padding field are skipped.
+// A PCD of other tools: x y z and a field Gauntlet does not know (rgb), skipped.
 TEST(PcdTest, ReadsOtherBinaryLayouts) {
   const fs::path dir = TempDir("other");
   std::ofstream out(dir / "x.pcd", std::ios::binary);
@@ -101,6 +108,11 @@ TEST(PcdTest, TruncatedAndAsciiFilesAreRejectedWithTheRule) {
     EXPECT_NE(std::string(e.what()).find("DATA = ascii: only binary PCD is read"), std::string::npos) << e.what();
   }
   EXPECT_THROW(WritePcd(dir / "n.pcd", Sample(), {0}), RunError);
+  // POINTS must be a whole number the file can hold: no wrap, no huge allocation.
+  for (const char* points : {"-1", "100000000000", "3x"}) {
+    std::ofstream(dir / "p.pcd") << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS " << points << "\nDATA binary\n";
+    EXPECT_THROW(ReadPcd(dir / "p.pcd"), InputError) << points;
+  }
 }
 
 }  // namespace

@@ -166,9 +166,70 @@ TEST(LidarTest, MotionDistortionIsExact) {
     if (std::abs(p.x - (5.0 - origin.x())) < 1e-3) ++checked;  // on the east wall
   }
   EXPECT_GT(checked, 1000);  // the east wall is in view
-  // The same ray of the first and last columns differs by v·Δt along x.
-  const LidarPoint& first = scan.scan.points[0];
-  EXPECT_NEAR(first.t, 0.0, 1e-9);
+}
+
+// A mount rotated and offset on a body that yaws while it drives: each point
+// lies on the wall hit by its ray from X_WB(t) X_BS, with X_WB(t) the yaw
+// ωt and position p0 + vt of its fire time (the model interpolates 1 kHz
+// samples: exact for constant rates), within float precision (1e-4 m).
+TEST(LidarTest, MotionDistortionWithARotatedMountAndYaw) {
+  const LidarConfig config = Quiet();
+  const Pose X_BS = MakePose(Eigen::Matrix3d(FromRollPitchYaw(0.1, -0.2, 0.7)), Eigen::Vector3d(0.3, -0.1, 0.2));
+  Lidar lidar(config, RoomMjcf(), "base", X_BS, 1);
+  const double omega = 1.5;  // rad/s
+  const Eigen::Vector3d p0(-1.0, 0.5, 1.2), v(1.0, -0.5, 0.0);
+  const auto X_WB = [&](double t) { return MakePose(Eigen::Matrix3d(RotZ(omega * t)), p0 + v * t); };
+  std::vector<LidarMotionSample> motion;
+  for (Timestamp t = 0; t <= lidar.period(); t += 1'000'000) {
+    LidarMotionSample sample;
+    sample.t = t;
+    sample.X_WB = X_WB(ToSeconds(t));
+    motion.push_back(sample);
+  }
+  const LabeledScan scan = lidar.Scan(0, 0, motion, Medium(), {});
+  ASSERT_GT(scan.scan.points.size(), 60000u);
+  double worst = 0.0;
+  for (const LidarPoint& p : scan.scan.points) {
+    const Pose X_WS = X_WB(p.t) * X_BS;
+    const Wall wall = RoomHit(X_WS.translation(), X_WS.linear() * Xyz(p).normalized());
+    worst = std::max(worst, std::abs(Xyz(p).norm() - wall.range));
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+// An occlusion shorter than a scan (20-50 ms of a 100 ms sweep) removes the
+// rays fired while it lasts, to the block of 256 rays (4 columns, 0.4 ms).
+TEST(LidarTest, OcclusionShorterThanAScanCoversItsRays) {
+  Lidar lidar(Quiet(), RoomMjcf(), "base", Pose::Identity(), 1);
+  LidarOcclusion blackout;
+  blackout.dropout_probability = 1.0;
+  LidarOcclusionSchedule schedule;
+  schedule.entries.push_back({20'000'000, 50'000'000, blackout});
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Medium(), schedule);
+  int before = 0, after = 0;
+  for (const LidarPoint& p : scan.scan.points) {
+    EXPECT_FALSE(p.t > 0.0205f && p.t < 0.0495f) << p.t;
+    before += p.t < 0.0195f;
+    after += p.t > 0.0505f;
+  }
+  // Every ray outside the event returns: 64 beams × the columns fired then.
+  EXPECT_EQ(before, 64 * static_cast<int>(std::ceil(0.0195 / (0.1 / 1024))));
+  EXPECT_GT(after, 64 * 500);
+}
+
+// Two covers over the same sector: the nearer one ends the ray, whatever
+// their order.
+TEST(LidarTest, TheNearestCoverWins) {
+  Lidar lidar(Quiet(), RoomMjcf(), "base", Pose::Identity(), 1);
+  const LidarSector all;
+  for (const bool near_first : {true, false}) {
+    LidarOcclusion o;
+    o.covers.push_back({all, near_first ? 0.8 : 1.2, 0.8});
+    o.covers.push_back({all, near_first ? 1.2 : 0.8, 0.8});
+    const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Medium(), o);
+    ASSERT_EQ(scan.scan.points.size(), 65536u);
+    for (const LidarPoint& p : scan.scan.points) ASSERT_NEAR(Xyz(p).norm(), 0.8, 1e-5);
+  }
 }
 
 // ---------------------------------------------------------------- medium

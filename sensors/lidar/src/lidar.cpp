@@ -1,6 +1,7 @@
 #include "gauntlet/sensors/lidar.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <span>
@@ -100,6 +101,23 @@ bool LidarSector::Contains(double az_deg, double el_deg) const {
   return wrap(az_deg - az_from_deg) <= (span == 0.0 ? 360.0 : span);
 }
 
+LidarOcclusionSchedule::LidarOcclusionSchedule(LidarOcclusion always)
+    : entries{{std::numeric_limits<Timestamp>::min(), std::numeric_limits<Timestamp>::max(), std::move(always)}} {}
+
+LidarOcclusion LidarOcclusionSchedule::At(Timestamp t) const {
+  if (entries.size() == 1 && t >= entries[0].from && t < entries[0].to) return entries[0].occlusion;
+  LidarOcclusion out;
+  double kept = 1.0;  // probability a ray survives every entry's dropouts
+  for (const Entry& e : entries) {
+    if (t < e.from || t >= e.to) continue;
+    out.covers.insert(out.covers.end(), e.occlusion.covers.begin(), e.occlusion.covers.end());
+    out.dirt.insert(out.dirt.end(), e.occlusion.dirt.begin(), e.occlusion.dirt.end());
+    kept *= 1.0 - e.occlusion.dropout_probability;
+  }
+  out.dropout_probability = 1.0 - kept;
+  return out;
+}
+
 struct Lidar::Impl {
   LidarConfig config;
   Pose X_BS;
@@ -111,12 +129,12 @@ struct Lidar::Impl {
   std::vector<float> geom_reflectivity;  // by MuJoCo geom id
   std::vector<PatternRay> pattern;       // spinning: fixed; rosette: per scan
   MediumReturnModel medium_model;
-  // Per (ray, return): one Box-Muller pair, the range noise and the
+  // Per (ray, return): one pair of normal deviates, the range noise and the
   // receiver noise of that return.
   CounterRandom dropout, return_noise;
   std::unique_ptr<tbb::task_arena> arena;
   std::vector<RayPoints> results;  // per ray of the scan under way, reused
-  std::vector<LidarScanStats> block_stats;  // per block: counts, then the block's first point
+  std::vector<LidarScanStats> block_stats;  // per block of the scan under way: its counts
   // Per-thread buffers of one block, reused across blocks and scans.
   struct Scratch {
     std::vector<RayQuery> queries = std::vector<RayQuery>(kBlockRays);
@@ -258,8 +276,14 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const R
 
   // A cover over the aperture ends the ray at the cover (or, nearer than
   // the minimum range, gives nothing).
-  for (const auto& cover : occlusion.covers) {
-    if (!cover.sector.Contains(ray.az_deg, ray.el_deg)) continue;
+  const LidarOcclusion::Cover* nearest = nullptr;
+  for (const auto& c : occlusion.covers) {
+    if (c.sector.Contains(ray.az_deg, ray.el_deg) && (nearest == nullptr || c.range_m < nearest->range_m)) {
+      nearest = &c;
+    }
+  }
+  if (nearest != nullptr) {
+    const LidarOcclusion::Cover& cover = *nearest;
     if (cover.range_m >= config.min_range_m) {
       const CounterRandom::Pair n = Noise(2 * id);
       const double i = config.intensity_scale * cover.reflectivity / (cover.range_m * cover.range_m);
@@ -366,7 +390,7 @@ const std::vector<std::string>& Lidar::moving_bodies() const { return impl_->mov
 
 LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
                         const std::vector<LidarMotionSample>& motion, const Medium& medium,
-                        const LidarOcclusion& occlusion) {
+                        const LidarOcclusionSchedule& occlusion) {
   Impl& s = *impl_;
   const Timestamp t_end = t_start + s.period;
   if (motion.empty() || motion.front().t > t_start || motion.back().t < t_end) {
@@ -412,7 +436,7 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
           const Eigen::Vector3d d_W = X_WS.linear() * ray.d_S;
           RayQuery& q = queries[static_cast<std::size_t>(j)];
           for (int a = 0; a < 3; ++a) {
-            q.origin[a] = static_cast<float>(X_WS.translation()[a]);
+            q.origin[a] = X_WS.translation()[a];
             q.dir[a] = static_cast<float>(d_W[a]);
           }
           q.tnear = 0.0f;
@@ -421,15 +445,17 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
         }
         s.scene->Intersect(std::span<const RayQuery>(queries.data(), static_cast<std::size_t>(count)),
                            std::span<RayHit>(hits.data(), static_cast<std::size_t>(count)));
-        // The medium at the block's middle instant (a block spans < 1 ms).
+        // The medium and the occlusion at the block's middle instant (a
+        // block of a spinning scan spans < 1 ms).
         const PatternRay& mid = s.pattern[static_cast<std::size_t>(first + count / 2)];
         const MediumState state =
             medium.empty() ? MediumState() : medium.At(t_start + mid.t_ns);
+        const LidarOcclusion blocked = occlusion.At(t_start + mid.t_ns);
         for (int j = 0; j < count; ++j) {
           const std::int64_t ray_id = index * n + first + j;
           const PatternRay& ray = s.pattern[static_cast<std::size_t>(first + j)];
           const RayResult result = s.Shade(ray_id, ray, queries[static_cast<std::size_t>(j)],
-                                           hits[static_cast<std::size_t>(j)], state, occlusion, segments);
+                                           hits[static_cast<std::size_t>(j)], state, blocked, segments);
           RayPoints& out = results[static_cast<std::size_t>(first + j)];
           out.count = result.count;
           for (int k = 0; k < result.count; ++k) {

@@ -1,10 +1,13 @@
 #include "gauntlet/sensors/lidar_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 namespace gauntlet::sensors {
 namespace {
+
+constexpr int kMaxRaysPerScan = 4'000'000;
 
 std::string Format(double value) {
   std::ostringstream ss;
@@ -53,10 +56,10 @@ LidarConfig Base(const std::string& preset) {
 }  // namespace
 
 int LidarConfig::RaysPerScan() const {
-  if (pattern == ScanPattern::kRosette) {
-    return static_cast<int>(std::llround(rosette_points_per_s / rate_hz));
-  }
-  return static_cast<int>(elevations_deg.size()) * columns;
+  const double rays = pattern == ScanPattern::kRosette
+                          ? std::round(rosette_points_per_s / rate_hz)
+                          : static_cast<double>(elevations_deg.size()) * static_cast<double>(columns);
+  return static_cast<int>(std::min(rays, static_cast<double>(kMaxRaysPerScan) + 1.0));
 }
 
 void LidarConfig::Validate(const SourceLocation& where, std::string_view path) const {
@@ -86,8 +89,13 @@ void LidarConfig::Validate(const SourceLocation& where, std::string_view path) c
     Check(rosette_fov_deg > 0.0 && rosette_fov_deg < 180.0, where, path, "rosette_fov_deg",
           rosette_fov_deg, "must be in (0, 180)");
   }
-  Check(RaysPerScan() <= 4'000'000, where, path, "rate_hz", rate_hz,
-        "at most 4,000,000 rays per scan");
+  if (pattern == ScanPattern::kRosette) {
+    Check(rosette_points_per_s / rate_hz <= kMaxRaysPerScan, where, path, "rosette_points_per_s",
+          rosette_points_per_s, "at most 4,000,000 points per scan (rosette_points_per_s / rate_hz)");
+  } else {
+    Check(RaysPerScan() <= kMaxRaysPerScan, where, path, "columns", columns,
+          "at most 4,000,000 rays per scan (beams × columns)");
+  }
   Check(min_range_m >= 0.0, where, path, "min_range_m", min_range_m, "must be >= 0");
   Check(std::isfinite(max_range_m) && max_range_m > min_range_m, where, path, "max_range_m",
         max_range_m, "must be > min_range_m (" + Format(min_range_m) + ")");

@@ -27,7 +27,7 @@ namespace gauntlet::sensors::lidar_internal {
 // tfar] searched; time in the scan normalised to [0, 1], clamped to it
 // (moving bodies are at their pose of that time).
 struct RayQuery {
-  float origin[3] = {0, 0, 0};
+  double origin[3] = {0, 0, 0};  // double: far from the scene centre a float origin loses mm
   float dir[3] = {1, 0, 0};
   float tnear = 0.0f;
   float tfar = std::numeric_limits<float>::infinity();

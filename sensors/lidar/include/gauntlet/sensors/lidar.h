@@ -56,9 +56,28 @@ struct LidarOcclusion {
     LidarSector sector;
     double transmission = 1.0;  // one-way, of the window in the sector (0-1)
   };
-  std::vector<Cover> covers;
+  std::vector<Cover> covers;  // the nearest cover over a ray ends it
   std::vector<Dirt> dirt;
   double dropout_probability = 0.0;  // on top of the config's; 1 = blacked out
+};
+
+// Sensor-side occlusion over time: each entry applies over [from, to).
+// A scan takes the occlusion of each block of rays at the block's time, so
+// an event shorter than a scan still covers the rays fired during it.
+struct LidarOcclusionSchedule {
+  struct Entry {
+    Timestamp from = 0;  // ns
+    Timestamp to = 0;    // ns
+    LidarOcclusion occlusion;
+  };
+  std::vector<Entry> entries;
+
+  LidarOcclusionSchedule() = default;
+  // One occlusion at all times.
+  LidarOcclusionSchedule(LidarOcclusion always);  // NOLINT: implicit on purpose
+  // The entries active at t merged: covers and dirt together, dropout
+  // probabilities combined as independent losses.
+  LidarOcclusion At(Timestamp t) const;
 };
 
 // The platform's motion at one physics step: the body pose and the poses of
@@ -112,7 +131,7 @@ class Lidar {
   // const: the moving bodies of the ray scene are set for the scan.
   LabeledScan Scan(std::int64_t index, Timestamp t_start,
                    const std::vector<LidarMotionSample>& motion, const Medium& medium,
-                   const LidarOcclusion& occlusion);
+                   const LidarOcclusionSchedule& occlusion);
 
  private:
   struct Impl;
