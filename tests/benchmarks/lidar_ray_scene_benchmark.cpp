@@ -16,6 +16,8 @@
 //                                         (RayScene::embree_scene), incoherent or
 //                                         coherent context, 1 thread or TBB on 2
 //   BM_MjRay/<world>                      mj_ray (the reference) of every 16th ray
+// Worlds: office and tunnel (boxes), rocks (a room with 12 concave meshes of
+// 2,208 triangles each: the mesh figures; no bundled world holds a mesh).
 //   BM_RaySceneStaticOnly/<world>/1thread the world alone, no moving bodies: the
 //                                         static BVH is the top-level scene (the
 //                                         cost of instancing it, by difference)
@@ -111,11 +113,71 @@ std::vector<Pose> BodyPoses(const mjData* d, const std::vector<int>& bodies) {
   return poses;
 }
 
+// A mesh world for the mesh figures (no bundled world holds a mesh): the
+// 10 × 6 × 3 m room of calibration_box with 12 concave "rocks" around the
+// sensor, each a UV sphere of 48 × 24 vertices with its radius modulated
+// (0.6-1.4 m), 2,208 triangles each (decorative: contype 0, as DESIGN asks
+// of concave meshes).
+std::string RocksMjcf() {
+  std::ostringstream xml;
+  xml << "<mujoco model=\"rocks\"><compiler autolimits=\"true\"/><asset>\n";
+  constexpr int kRocks = 12, kAround = 48, kUp = 24;
+  for (int r = 0; r < kRocks; ++r) {
+    xml << "<mesh name=\"rock" << r << "\" vertex=\"";
+    for (int i = 0; i <= kUp; ++i) {
+      const double theta = std::numbers::pi * i / kUp;
+      for (int j = 0; j < kAround; ++j) {
+        const double phi = 2 * std::numbers::pi * j / kAround;
+        const double radius = 0.4 * (1.0 + 0.4 * std::sin(3 * phi + r) * std::sin(2 * theta));
+        xml << radius * std::sin(theta) * std::cos(phi) << " " << radius * std::sin(theta) * std::sin(phi) << " "
+            << radius * std::cos(theta) << " ";
+      }
+    }
+    xml << "\" face=\"";
+    for (int i = 0; i < kUp; ++i) {
+      for (int j = 0; j < kAround; ++j) {
+        const int a = i * kAround + j, b = i * kAround + (j + 1) % kAround;
+        const int c = a + kAround, d = b + kAround;
+        if (i > 0) xml << a << " " << c << " " << b << " ";
+        if (i < kUp - 1) xml << b << " " << c << " " << d << " ";
+      }
+    }
+    xml << "\"/>\n";
+  }
+  xml << "</asset><worldbody>\n"
+      << "<geom type=\"box\" pos=\"0 0 -0.1\" size=\"5.2 3.2 0.1\"/>"
+      << "<geom type=\"box\" pos=\"0 0 3.1\" size=\"5.2 3.2 0.1\"/>"
+      << "<geom type=\"box\" pos=\"5.1 0 1.5\" size=\"0.1 3.2 1.7\"/>"
+      << "<geom type=\"box\" pos=\"-5.1 0 1.5\" size=\"0.1 3.2 1.7\"/>"
+      << "<geom type=\"box\" pos=\"0 3.1 1.5\" size=\"5.2 0.1 1.7\"/>"
+      << "<geom type=\"box\" pos=\"0 -3.1 1.5\" size=\"5.2 0.1 1.7\"/>\n";
+  for (int r = 0; r < kRocks; ++r) {
+    const double a = 2 * std::numbers::pi * r / kRocks;
+    xml << "<geom type=\"mesh\" mesh=\"rock" << r << "\" contype=\"0\" conaffinity=\"0\" pos=\""
+        << 2.2 * std::cos(a) * 1.6 << " " << 2.2 * std::sin(a) << " " << 0.3 + 0.2 * (r % 3) << "\"/>\n";
+  }
+  xml << "<body name=\"base\" pos=\"0 0 0.4\"><freejoint/><geom type=\"box\" size=\"0.1 0.1 0.05\"/></body>"
+      << "</worldbody></mujoco>\n";
+  return xml.str();
+}
+
 WorldCase& GetWorld(const std::string& world) {
   static std::map<std::string, std::unique_ptr<WorldCase>> cache;
   auto& slot = cache[world];
   if (slot) return *slot;
   auto w = std::make_unique<WorldCase>();
+  if (world == "rocks") {
+    w->model = sim::LoadMjcf(RocksMjcf(), world);
+    w->data = sim::MakeData(w->model.get());
+    mj_kinematics(w->model.get(), w->data.get());
+    w->base = mj_name2id(w->model.get(), mjOBJ_BODY, "base");
+    w->scene = std::make_unique<RayScene>(w->model.get(), w->base);
+    w->world_only = sim::LoadMjcf(RocksMjcf(), world);
+    w->world_only_scene = std::make_unique<RayScene>(w->world_only.get(), -1);
+    w->rays = Scan(Eigen::Vector3d(0.0, 0.0, 0.4));
+    slot = std::move(w);
+    return *slot;
+  }
   const sim::WorldInfo info = sim::LoadWorldInfo(world);
   const sim::NamedRoute& route = info.routes.front();
   sim::SimulationConfig config;
@@ -295,7 +357,7 @@ int main(int argc, char** argv) {
   using namespace gauntlet;  // NOLINT: main's registrations only
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  for (const std::string world : {"office", "tunnel"}) {
+  for (const std::string world : {"office", "tunnel", "rocks"}) {
     const std::string w = world;
     benchmark::RegisterBenchmark(("BM_RaySceneIntersect/" + w + "/1thread").c_str(),
                                  [w](benchmark::State& s) { BM_RaySceneIntersect(s, w, 1, false); })
