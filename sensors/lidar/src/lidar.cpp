@@ -65,6 +65,7 @@ struct PatternRay {
   Eigen::Vector3d d_S;
   double t_s;       // fire time from the scan start, s
   Timestamp t_ns;   // the same, ns
+  float time;       // the same over the scan period, in [0, 1] (motion blur)
   std::uint16_t ring;
   float az_deg, el_deg;
 };
@@ -180,6 +181,7 @@ void Lidar::Impl::BuildSpinningPattern() {
       r.d_S = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
       r.t_s = c * column_s + b * config.beam_fire_interval_s;
       r.t_ns = static_cast<Timestamp>(std::llround(r.t_s * 1e9));
+      r.time = static_cast<float>(std::clamp(r.t_s * config.rate_hz, 0.0, 1.0));
       r.ring = static_cast<std::uint16_t>(b);
       double az_deg = 0.0, el_deg = 0.0;
       AzEl(r.d_S, &az_deg, &el_deg);
@@ -211,6 +213,7 @@ void Lidar::Impl::BuildRosettePattern(Timestamp t_start) {
              std::sin(off_axis) * std::sin(around)};
     r.t_s = t_s;
     r.t_ns = static_cast<Timestamp>(std::llround(t_s * 1e9));
+    r.time = static_cast<float>(std::clamp(t_s * config.rate_hz, 0.0, 1.0));
     r.ring = 0;
     double az_deg = 0.0, el_deg = 0.0;
     AzEl(r.d_S, &az_deg, &el_deg);
@@ -413,7 +416,6 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
   results.resize(static_cast<std::size_t>(n));
   std::vector<LidarScanStats>& block_stats = s.block_stats;
   block_stats.assign(static_cast<std::size_t>(blocks), LidarScanStats{});
-  const double period_s = ToSeconds(s.period);
   s.arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& r) {
       Impl::Scratch& buffers = s.scratch.local();
@@ -441,7 +443,7 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
           }
           q.tnear = 0.0f;
           q.tfar = static_cast<float>(s.config.max_range_m);
-          q.time = static_cast<float>(std::clamp(ray.t_s / period_s, 0.0, 1.0));
+          q.time = ray.time;
         }
         s.scene->Intersect(std::span<const RayQuery>(queries.data(), static_cast<std::size_t>(count)),
                            std::span<RayHit>(hits.data(), static_cast<std::size_t>(count)));
