@@ -201,14 +201,14 @@ struct PendingScan {
   LidarScan scan;
 };
 
-std::vector<LidarRig> MakeLidars(const Scenario& scenario, const sim::Simulation& sim, std::uint64_t seed) {
+// `threads`: the cores a LiDAR may cast on (the output does not depend on it).
+std::vector<LidarRig> MakeLidars(const Scenario& scenario, const sim::Simulation& sim, std::uint64_t seed,
+                                 int threads) {
   std::vector<LidarRig> rigs;
   for (const sensors::LidarConfig& config : scenario.sensors.lidars) {
     LidarRig rig;
-    // One thread per LiDAR: seeds already run in parallel, and the output
-    // does not depend on the thread count.
     rig.lidar = std::make_unique<sensors::Lidar>(config, sim.mjcf(), "base", sim.MountInBody(config.mount),
-                                                 seed, 1);
+                                                 seed, threads);
     for (const auto& name : rig.lidar->moving_bodies()) rig.moving_ids.push_back(sim.FindBody(name));
     rigs.push_back(std::move(rig));
   }
@@ -278,9 +278,10 @@ void DeliverScans(std::vector<PendingScan>& pending, Timestamp t, EstimatorBank&
   pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(delivered));
 }
 
-// `staging`: where recorded scans go during the run ("" records nothing).
+// `staging`: where recorded scans go during the run ("" records nothing);
+// `sensor_threads`: the cores each ray-casting sensor may use.
 SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::int64_t>* progress,
-                const fs::path& staging) {
+                const fs::path& staging, int sensor_threads) {
   const auto wall_start = std::chrono::steady_clock::now();
   sim::SimulationConfig config;
   config.world = scenario.world.name;
@@ -295,7 +296,7 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
   sensors::ImuModel imu(imu_config, seed);
   const auto imu_every = static_cast<std::int64_t>(std::llround(scenario.physics_rate_hz / imu_config.rate_hz));
   const auto steps = static_cast<std::int64_t>(std::llround(scenario.duration_s * scenario.physics_rate_hz));
-  std::vector<LidarRig> lidars = MakeLidars(scenario, sim, seed);
+  std::vector<LidarRig> lidars = MakeLidars(scenario, sim, seed, sensor_threads);
   const sensors::Medium medium = BuildMedium(scenario);
   const sensors::LidarOcclusionSchedule occlusion = LidarOcclusionScheduleOf(scenario);
   std::vector<PendingScan> pending;
@@ -814,14 +815,17 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
     std::string first_error;
     bool input_error = false;
     const int threads = std::clamp(options.threads, 1, scenario.seeds);
+    // The cores the seeds leave idle go to the LiDARs' ray casting.
+    const int sensor_threads =
+        std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads);
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t) {
       pool.emplace_back([&] {
         for (int i = next++; i < scenario.seeds; i = next++) {
           try {
             const std::uint64_t seed = scenario.seed + static_cast<std::uint64_t>(i);
-            runs[static_cast<std::size_t>(i)] =
-                RunSeed(scenario, seed, &done, staging.empty() ? fs::path() : staging / std::to_string(seed));
+            runs[static_cast<std::size_t>(i)] = RunSeed(
+                scenario, seed, &done, staging.empty() ? fs::path() : staging / std::to_string(seed), sensor_threads);
           } catch (const std::exception& e) {
             std::lock_guard<std::mutex> lock(error_mutex);
             if (first_error.empty()) {

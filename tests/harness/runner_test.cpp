@@ -385,6 +385,18 @@ TEST_F(RunScenarioTest, SecondLidarLeavesFirstUnchanged) {
   EXPECT_EQ(FilesUnder(two / "sensors" / "lidar1").size(), 24u);  // 20 Hz
 }
 
+// Seeds on one thread give each LiDAR both cores, on two threads one each:
+// the outputs (scans included) are the same bytes.
+TEST_F(RunScenarioTest, LidarOutputsDoNotDependOnThreads) {
+  Scenario scenario = LidarScenario(false);
+  scenario.seeds = 2;
+  const fs::path one = OutDir("one"), two = OutDir("two");
+  RunScenario(scenario, TheCatalog(), Options(one, 1));
+  RunScenario(scenario, TheCatalog(), Options(two, 2));
+  ExpectSameDataOutputs(one, two);
+  EXPECT_EQ(FilesUnder(one / "seeds" / "6" / "sensors" / "lidar0").size(), 12u);
+}
+
 // Input that only the run can check is still bad input (InputError, exit
 // 2): a mount the platform lacks, LiDAR events without a LiDAR.
 TEST_F(RunScenarioTest, LidarInputErrorsStayInputErrors) {
