@@ -105,11 +105,12 @@ double AcklamInverseNormalCdf(double p) {
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
 }
 
-// Φ⁻¹ tabulated on 4096 equal cells of (0, 1) for the hot loop: linear
-// interpolation between nodes is within 1e-5 of Acklam's value for p in
-// [1/64, 63/64] (|f''| <= 1400 there, cell 2.4e-4: f'' h² / 8 < 1e-5);
-// beyond, where Φ⁻¹ bends fast, Acklam's formula itself (3 % of draws).
-constexpr int kNormalCells = 4096;
+// Φ⁻¹ tabulated on 1024 equal cells of (0, 1) for the hot loop (8 KiB: it
+// stays in L1 next to the ray data): linear interpolation between nodes is
+// within 2e-4 of Acklam's value for p in [1/64, 63/64] (|f''| <= 1400 there,
+// cell 9.8e-4: f'' h² / 8 < 1.7e-4, in units of σ); beyond, where Φ⁻¹
+// bends fast, Acklam's formula itself (3 % of draws).
+constexpr int kNormalCells = 1024;
 const std::array<double, kNormalCells + 1>& NormalTable() {
   static const std::array<double, kNormalCells + 1> table = [] {
     std::array<double, kNormalCells + 1> t{};

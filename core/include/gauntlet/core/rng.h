@@ -47,8 +47,8 @@ class CounterRandom {
   double Normal(std::uint64_t i) const;
   // Two independent standard normal deviates number i: the two 32-bit halves
   // of U64(i) as uniforms, each through the inverse normal CDF (Acklam's
-  // approximation, relative error < 1.2e-9, tabulated to within 1e-5 for
-  // the central 97 %), for hot loops that need two per item at the cost of
+  // approximation, relative error < 1.2e-9, tabulated to within 2e-4 σ
+  // for the central 97 %), for hot loops that need two per item at the cost of
   // one hash.
   struct Pair {
     double first;
