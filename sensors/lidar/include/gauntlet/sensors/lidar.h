@@ -74,7 +74,8 @@ struct LidarOcclusionSchedule {
 
   LidarOcclusionSchedule() = default;
   // One occlusion at all times.
-  LidarOcclusionSchedule(LidarOcclusion always);  // NOLINT: implicit on purpose
+  // Implicit, so a fixed occlusion can be passed where a schedule is taken.
+  LidarOcclusionSchedule(LidarOcclusion always);
   // The entries active at t merged: covers and dirt together, dropout
   // probabilities combined as independent losses.
   LidarOcclusion At(Timestamp t) const;
