@@ -27,3 +27,7 @@ if(TARGET gauntlet_sensors_lidar)
                        gauntlet_sensors_lidar gauntlet_sim mujoco::mujoco)
   gauntlet_sensor_test(sensors_lidar_test lidar_test.cpp gauntlet_sensors_lidar gauntlet_sim)
 endif()
+if(TARGET gauntlet_sensors_camera)
+  gauntlet_test(sensors_camera_renderer_test SOURCES camera_renderer_test.cpp
+                LIBS gauntlet_sensors_camera gauntlet_sim)
+endif()

@@ -1,0 +1,67 @@
+// Headless rendering of the MuJoCo scene for cameras (DESIGN §2, §3): one
+// EGL context per process (surfaceless Mesa on CPU, no DISPLAY), MuJoCo's
+// offscreen buffer, RGB and linear depth in metres from a pinhole camera at
+// any pose. EGL and MuJoCo stay behind the pimpl.
+//
+// Camera frame C (OpenCV's convention): x right, y down, z along the optical
+// axis. Pixel (u, v) has its centre at (u + 0.5, v + 0.5) from the top-left
+// corner of the image; a point p_C projects to u = fx x/z + cx - 0.5, with
+// fx = fy = (height / 2) / tan(fovy / 2), cx = width / 2, cy = height / 2.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gauntlet/core/frames.h"
+
+namespace gauntlet::sensors {
+
+// Pinhole intrinsics from the vertical field of view and the image size.
+struct PinholeIntrinsics {
+  int width = 640;       // px
+  int height = 480;      // px
+  double fovy_deg = 60;  // vertical field of view, deg
+  double znear_m = 0.05; // m, nearest depth rendered
+  double zfar_m = 200.0; // m, farthest depth rendered
+
+  double fx() const;  // px
+  double fy() const;  // px (square pixels: = fx)
+  double cx() const;  // px, the principal point from the left edge
+  double cy() const;  // px, from the top edge
+  // Throws InputError naming the field, value and rule.
+  void Validate() const;
+};
+
+// One rendered image, row-major from the top-left pixel.
+struct RenderedImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  // 3 bytes per pixel
+  std::vector<float> depth_m;     // z-depth in C, m; +inf where nothing was hit within zfar
+};
+
+class CameraRenderer {
+ public:
+  CameraRenderer(const CameraRenderer&) = delete;
+  CameraRenderer& operator=(const CameraRenderer&) = delete;
+
+  // Loads `mjcf` (the full composed model, Simulation::mjcf()) for rendering
+  // with the process's EGL context. Throws RunError when EGL or MuJoCo's
+  // renderer cannot start, InputError for bad intrinsics.
+  CameraRenderer(const std::string& mjcf, const PinholeIntrinsics& intrinsics);
+  ~CameraRenderer();
+
+  // Renders the scene from camera pose X_WC (C: x right, y down, z forward).
+  // Not thread-safe: the GL context is the process's; call from one thread.
+  RenderedImage Render(const Pose& X_WC);
+
+  const PinholeIntrinsics& intrinsics() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gauntlet::sensors
