@@ -200,8 +200,4 @@ sensors::LidarOcclusionSchedule LidarOcclusionScheduleOf(const Scenario& scenari
   return schedule;
 }
 
-sensors::LidarOcclusion LidarOcclusionAt(const Scenario& scenario, double t_s) {
-  return LidarOcclusionScheduleOf(scenario).At(FromSeconds(t_s));
-}
-
 }  // namespace gauntlet::harness

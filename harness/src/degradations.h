@@ -26,7 +26,4 @@ sensors::Medium BuildMedium(const Scenario& scenario);
 // [from_s, to_s).
 sensors::LidarOcclusionSchedule LidarOcclusionScheduleOf(const Scenario& scenario);
 
-// The occlusion of the events active at t (from_s <= t < to_s).
-sensors::LidarOcclusion LidarOcclusionAt(const Scenario& scenario, double t_s);
-
 }  // namespace gauntlet::harness

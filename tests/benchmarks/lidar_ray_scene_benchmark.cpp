@@ -51,6 +51,7 @@
 #include "gauntlet/sim/simulation.h"
 #include "gauntlet/sim/world_info.h"
 #include "ray_scene.h"
+#include "../sensors/mj_body_poses.h"
 
 namespace gauntlet {
 namespace {
@@ -102,15 +103,6 @@ std::vector<RayQuery> Scan(const Eigen::Vector3d& origin) {
     }
   }
   return rays;
-}
-
-std::vector<Pose> BodyPoses(const mjData* d, const std::vector<int>& bodies) {
-  std::vector<Pose> poses;
-  for (int b : bodies) {
-    const Eigen::Quaterniond q(d->xquat[4 * b], d->xquat[4 * b + 1], d->xquat[4 * b + 2], d->xquat[4 * b + 3]);
-    poses.push_back(MakePose(q.normalized(), Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2])));
-  }
-  return poses;
 }
 
 // A mesh world for the mesh figures (no bundled world holds a mesh): the

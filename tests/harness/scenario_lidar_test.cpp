@@ -146,15 +146,17 @@ TEST(ScenarioLidarTest, OcclusionFollowsTheTimeline) {
   - {type: lidar_blackout, from_s: 5, to_s: 7, probability: 0.5}
   - {type: lidar_blackout, from_s: 5, to_s: 7, probability: 0.5}
 )");
-  EXPECT_TRUE(LidarOcclusionAt(s, 1.0).covers.empty());
-  const auto at3 = LidarOcclusionAt(s, 3.0);
+  const sensors::LidarOcclusionSchedule schedule = LidarOcclusionScheduleOf(s);
+  const auto at = [&](double t_s) { return schedule.At(FromSeconds(t_s)); };
+  EXPECT_TRUE(at(1.0).covers.empty());
+  const auto at3 = at(3.0);
   ASSERT_EQ(at3.covers.size(), 1u);
   EXPECT_EQ(at3.covers[0].sector.az_from_deg, 45.0);
   EXPECT_EQ(at3.covers[0].range_m, 0.1);
   ASSERT_EQ(at3.dirt.size(), 1u);
   EXPECT_EQ(at3.dirt[0].transmission, 0.7);
-  EXPECT_TRUE(LidarOcclusionAt(s, 4.0).covers.empty());  // [from, to)
-  EXPECT_DOUBLE_EQ(LidarOcclusionAt(s, 5.5).dropout_probability, 0.75);  // 1 - 0.5 · 0.5
+  EXPECT_TRUE(at(4.0).covers.empty());  // [from, to)
+  EXPECT_DOUBLE_EQ(at(5.5).dropout_probability, 0.75);  // 1 - 0.5 · 0.5
 }
 
 // The resolved JSON loads back to the same LiDARs and events.

@@ -8,6 +8,7 @@
 // a different geom agrees when mj_ray's own distance to that geom alone is
 // within the same tolerance.
 #include "ray_scene.h"
+#include "mj_body_poses.h"
 
 #include <algorithm>
 #include <array>
@@ -199,16 +200,6 @@ std::vector<RayQuery> RandomRays(const mjModel* m, const mjData* d, int count, u
     rays.push_back(MakeRay(o, RandomUnit(rng)));
   }
   return rays;
-}
-
-// Poses in W of the scene's moving bodies in d.
-std::vector<Pose> BodyPoses(const mjData* d, const std::vector<int>& bodies) {
-  std::vector<Pose> poses;
-  for (int b : bodies) {
-    const Eigen::Quaterniond q(d->xquat[4 * b], d->xquat[4 * b + 1], d->xquat[4 * b + 2], d->xquat[4 * b + 3]);
-    poses.push_back(MakePose(q.normalized(), Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2])));
-  }
-  return poses;
 }
 
 // --------------------------------------------------------------- test world
