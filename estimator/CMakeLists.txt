@@ -11,4 +11,4 @@ find_package(Ceres CONFIG REQUIRED)
 target_link_libraries(gauntlet_estimator_lidar PRIVATE Ceres::ceres)
 
 gauntlet_library(gauntlet_estimator ${CMAKE_CURRENT_SOURCE_DIR}
-                 PUBLIC gauntlet_core gauntlet_estimator_imu)
+                 PUBLIC gauntlet_core gauntlet_estimator_imu gauntlet_estimator_lidar)

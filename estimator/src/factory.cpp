@@ -3,6 +3,7 @@
 #include "gauntlet/core/error.h"
 #include "gauntlet/estimator/estimator.h"
 #include "gauntlet/estimator/imu_dead_reckoning.h"
+#include "gauntlet/estimator/lidar_inertial_odometry.h"
 
 namespace gauntlet::estimator {
 
@@ -10,6 +11,14 @@ const std::vector<EstimatorType>& EstimatorTypes() {
   static const std::vector<EstimatorType> types = {
       {"imu_dead_reckoning",
        "strapdown IMU integration from the known initial state, no correction", {}},
+      {"super_odometry",
+       "LiDAR-inertial odometry with adaptive feature selection, adaptive state direction, "
+       "obscurant filtering and adaptive scale (Super Odometry levels 1-2)",
+       LioParamSpecs(true), true},
+      {"lio_no_adaptation",
+       "the same LiDAR-inertial odometry with every adaptation off: unit residual weights, "
+       "no direction priors, no obscurant filter, fixed scale",
+       LioParamSpecs(false), true},
   };
   return types;
 }
@@ -28,9 +37,18 @@ const EstimatorType* FindEstimatorType(std::string_view type) {
 }
 
 std::unique_ptr<Estimator> CreateEstimator(const std::string& type, const std::string& name,
-                                           const ParamMap& /*params*/,
+                                           const ParamMap& params,
                                            const EstimatorContext& context) {
   if (type == "imu_dead_reckoning") return std::make_unique<ImuDeadReckoning>(name, context);
+  if (type == "super_odometry" || type == "lio_no_adaptation") {
+    const bool adaptive = type == "super_odometry";
+    // Parameters not given take their defaults (the scenario loader fills
+    // them in; a caller building its own map may leave them out).
+    ParamMap filled;
+    for (const ParamSpec& spec : LioParamSpecs(adaptive)) filled[spec.name] = spec.default_value;
+    for (const auto& [key, value] : params) filled[key] = value;
+    return std::make_unique<LidarInertialOdometry>(name, LioParamsFrom(filled, adaptive), context);
+  }
   throw InputError("estimator type = " + type + ": unknown estimator type; valid: " +
                    EstimatorTypeList());
 }

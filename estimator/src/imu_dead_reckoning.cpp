@@ -101,9 +101,4 @@ StateEstimate ImuDeadReckoning::Estimate() const {
   return e;
 }
 
-Diagnostics ImuDeadReckoning::GetDiagnostics() const {
-  return {{"position_sigma_m", std::sqrt(P_.block<3, 3>(6, 6).trace())},
-          {"attitude_sigma_rad", std::sqrt(P_.block<3, 3>(0, 0).trace())}};
-}
-
 }  // namespace gauntlet::estimator

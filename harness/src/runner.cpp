@@ -36,6 +36,7 @@
 #include "gauntlet/reports/png.h"
 #include "gauntlet/reports/report_json.h"
 #include "gauntlet/reports/text_file.h"
+#include "gauntlet/reports/diagnostics_csv.h"
 #include "gauntlet/reports/tum.h"
 #include "gauntlet/sensors/imu_model.h"
 #include "gauntlet/sensors/lidar.h"
@@ -62,6 +63,8 @@ struct SeedRun {
   std::uint64_t seed = 0;
   GroundTruthTrajectory truth;                 // IMU rate
   std::vector<Trajectory> estimates;           // one per scenario estimator
+  std::vector<DiagnosticsTable> diagnostics;   // one per scenario estimator (may be empty)
+  std::vector<DiagnosticsTable> timing;        // one per scenario estimator (may be empty)
   std::vector<ImuSample> imu;                  // the measured IMU stream
   estimator::EstimatorContext context;         // what the estimators were told
   std::vector<LidarScanRecord> lidar_scans;    // every LiDAR's scans, in arrival order
@@ -74,9 +77,15 @@ Pose PlacementPose(const WorldPlacement& world) {
   return MakePose(RotZ(world.yaw_deg * std::numbers::pi / 180.0), world.offset_m);
 }
 
-estimator::EstimatorContext MakeContext(const sensors::ImuConfig& imu, const Pose& X_BI,
+estimator::EstimatorContext MakeContext(const Scenario& scenario, const sim::Simulation& sim,
                                         const GroundTruthState& start) {
+  const sensors::ImuConfig& imu = scenario.sensors.imu;
   estimator::EstimatorContext c;
+  for (const sensors::LidarConfig& lidar : scenario.sensors.lidars) {
+    c.lidars.push_back({lidar.name, sim.MountInBody(lidar.mount), lidar.rate_hz, lidar.min_range_m,
+                        lidar.max_range_m, lidar.range_noise_m});
+  }
+  const Pose X_BI = sim.X_BI();
   c.X_BI = X_BI;
   c.gyro_noise_density = imu.noise.gyro_noise_density;
   c.gyro_random_walk = imu.noise.gyro_random_walk;
@@ -118,7 +127,17 @@ Pose PoseFromJson(const json& j) {
 // What a robot knows before it moves, recorded so a replay tells the
 // estimators exactly what the live run told them.
 json ContextJson(const estimator::EstimatorContext& c) {
+  json lidars = json::array();
+  for (const auto& l : c.lidars) {
+    lidars.push_back({{"name", l.name},
+                      {"X_BS", PoseJson(l.X_BS)},
+                      {"rate_hz", l.rate_hz},
+                      {"min_range_m", l.min_range_m},
+                      {"max_range_m", l.max_range_m},
+                      {"range_noise_m", l.range_noise_m}});
+  }
   return {{"X_BI", PoseJson(c.X_BI)},
+          {"lidars", lidars},
           {"X_WB0", PoseJson(c.X_WB0)},
           {"v_WB0_W", {c.v_WB0_W.x(), c.v_WB0_W.y(), c.v_WB0_W.z()}},
           {"t0_ns", c.t0},
@@ -155,6 +174,11 @@ estimator::EstimatorContext ContextFromJson(const json& j) {
   c.gyro_random_walk = j.at("gyro_random_walk").get<double>();
   c.accel_noise_density = j.at("accel_noise_density").get<double>();
   c.accel_random_walk = j.at("accel_random_walk").get<double>();
+  for (const auto& l : j.at("lidars")) {
+    c.lidars.push_back({l.at("name").get<std::string>(), PoseFromJson(l.at("X_BS")), l.at("rate_hz").get<double>(),
+                        l.at("min_range_m").get<double>(), l.at("max_range_m").get<double>(),
+                        l.at("range_noise_m").get<double>()});
+  }
   return c;
 }
 
@@ -192,6 +216,19 @@ class EstimatorBank {
   }
 
   std::vector<Trajectory> TakeTrajectories() { return std::move(trajectories_); }
+
+  // Each estimator's per-update diagnostics and stage timing (empty tables
+  // for estimators without updates).
+  std::vector<DiagnosticsTable> Diagnostics() const {
+    std::vector<DiagnosticsTable> out;
+    for (const auto& e : estimators_) out.push_back(e->UpdateDiagnostics() ? *e->UpdateDiagnostics() : DiagnosticsTable{});
+    return out;
+  }
+  std::vector<DiagnosticsTable> Timing() const {
+    std::vector<DiagnosticsTable> out;
+    for (const auto& e : estimators_) out.push_back(e->UpdateTiming() ? *e->UpdateTiming() : DiagnosticsTable{});
+    return out;
+  }
 
  private:
   std::vector<std::unique_ptr<estimator::Estimator>> estimators_;
@@ -382,7 +419,7 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
     if (!bank) {
       // What the robot knows before it moves: its calibration and start state.
       // Through its recorded form, so a replay hands over the same bits.
-      run.context = ContextFromJson(ContextJson(MakeContext(imu_config, sim.X_BI(), centre_truth)));
+      run.context = ContextFromJson(ContextJson(MakeContext(scenario, sim, centre_truth)));
       bank.emplace(scenario.estimators, run.context, run.truth.capacity(), observer);
     }
     run.imu.push_back(imu.Measure(centre_truth.t, w_mean, f_mean));
@@ -394,6 +431,8 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
     if (progress != nullptr) progress->fetch_add(imu_every, std::memory_order_relaxed);
   }
   run.estimates = bank->TakeTrajectories();
+  run.diagnostics = bank->Diagnostics();
+  run.timing = bank->Timing();
   run.camera_frames = cameras.TakeRecords();
   run.thumbnails = cameras.TakeThumbnails();
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -583,6 +622,10 @@ void ClearOutputs(const fs::path& out) {
   for (const auto& entry : fs::directory_iterator(out, ec)) {
     const std::string file = entry.path().filename().string();
     if (file.rfind("estimate.", 0) == 0 && entry.path().extension() == ".tum") fs::remove(entry.path(), ec);
+    if ((file.rfind("diagnostics.", 0) == 0 || file.rfind("timing.", 0) == 0) &&
+        entry.path().extension() == ".csv") {
+      fs::remove(entry.path(), ec);
+    }
   }
   fs::remove_all(out / "seeds", ec);
   fs::remove_all(out / "sensors", ec);
@@ -623,6 +666,8 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
       seed_result.seed = run.seed;
       seed_result.metrics = eval::ComputeMetrics(run.truth, run.estimates[e], {}, metric_options);
       seed_result.estimate = std::move(run.estimates[e]);
+      seed_result.diagnostics = std::move(run.diagnostics[e]);
+      seed_result.timing = std::move(run.timing[e]);
       result.seeds.push_back(std::move(seed_result));
     }
     report.estimators.push_back(std::move(result));
@@ -721,6 +766,10 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
       reports::WriteTum(dir / "groundtruth.tum", report.truth[s]);
       for (const auto& est : report.estimators) {
         reports::WriteTum(dir / ("estimate." + est.name + ".tum"), est.seeds[s].estimate);
+        if (!est.seeds[s].diagnostics.columns.empty()) {
+          reports::WriteDiagnosticsCsv(dir / ("diagnostics." + est.name + ".csv"), est.seeds[s].diagnostics);
+          reports::WriteDiagnosticsCsv(dir / ("timing." + est.name + ".csv"), est.seeds[s].timing);
+        }
       }
     }
     if (options.record) {
@@ -1140,6 +1189,8 @@ reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
     }
     feed_scans_before(std::numeric_limits<Timestamp>::max(), false);
     run.estimates = bank.TakeTrajectories();
+    run.diagnostics = bank.Diagnostics();
+    run.timing = bank.Timing();
     if (picker) run.thumbnails = picker->Take();
     runs.push_back(std::move(run));
   }

@@ -1209,7 +1209,7 @@ estimator::ParamMap ReadParams(const Value* v, const std::string& path,
   return params;
 }
 
-std::vector<EstimatorSpec> ReadEstimators(const Value* v, const Value& root,
+std::vector<EstimatorSpec> ReadEstimators(const Value* v, const Value& root, const SensorsSpec& sensors,
                                           const Catalog& catalog) {
   std::vector<EstimatorSpec> estimators;
   if (v == nullptr) {
@@ -1248,6 +1248,23 @@ std::vector<EstimatorSpec> ReadEstimators(const Value* v, const Value& root,
       Fail(type_value, m.PathOf("type"), "unknown estimator type; valid: " + Join(names));
     }
     spec.params = ReadParams(m.Find("params"), m.PathOf("params"), *type);
+    if (type->needs_lidar) {
+      if (sensors.lidars.empty()) {
+        Fail(type_value, m.PathOf("type"), "registers LiDAR scans: the scenario needs sensors.lidar");
+      }
+      const auto lidar = spec.params.find("lidar");
+      if (lidar != spec.params.end()) {
+        const std::string& wanted = std::get<std::string>(lidar->second);
+        const bool known = wanted.empty() || std::any_of(sensors.lidars.begin(), sensors.lidars.end(),
+                                                         [&](const auto& l) { return l.name == wanted; });
+        if (!known) {
+          std::vector<std::string> names;
+          for (const auto& l : sensors.lidars) names.push_back(l.name);
+          const MapView params(*m.Find("params"), m.PathOf("params"));
+          Fail(params.Require("lidar"), params.PathOf("lidar"), "no such LiDAR; valid: " + Join(names));
+        }
+      }
+    }
     spec.where = v->items[i].where;
     estimators.push_back(std::move(spec));
   }
@@ -1502,7 +1519,7 @@ Scenario ReadScenario(const Value& root, const Catalog& catalog) {
   s.platform = ReadPlatform(m.Require("platform"), catalog);
   s.route = ReadRoute(m.Require("route"), s.world, s.platform, catalog);
   s.sensors = ReadSensors(m.Find("sensors"), root, s.physics_rate_hz, catalog);
-  s.estimators = ReadEstimators(m.Find("estimators"), root, catalog);
+  s.estimators = ReadEstimators(m.Find("estimators"), root, s.sensors, catalog);
   s.degradations = ReadDegradations(m.Find("degradations"), s.duration_s, catalog);
   s.expect = ReadExpect(m.Find("expect"), s, catalog);
   return s;

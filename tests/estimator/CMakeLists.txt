@@ -17,3 +17,5 @@ gauntlet_test(estimator_scan_registration_test SOURCES scan_registration_test.cp
               LIBS gauntlet_estimator_lidar Ceres::ceres)
 target_include_directories(estimator_scan_registration_test PRIVATE
                            ${CMAKE_SOURCE_DIR}/estimator/lidar/src)
+gauntlet_test(estimator_lidar_preprocess_test SOURCES lidar_preprocess_test.cpp
+              LIBS gauntlet_estimator_lidar)

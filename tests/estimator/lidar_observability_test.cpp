@@ -23,9 +23,7 @@ namespace gauntlet::estimator {
 namespace {
 
 using ::testing::ElementsAre;
-using ::testing::EndsWith;
 using ::testing::HasSubstr;
-using ::testing::StartsWith;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
@@ -355,17 +353,28 @@ TEST(DirectionConfidenceTest, ClosedBoxRoomFlagsNothing) {
 }
 
 TEST(DirectionConfidenceTest, ElongatedHallAgreesWithGelfand) {
-  // A 12 m hall: its end walls are 6 m away, so at L = 1 m only the returns
-  // within ~1 m of their feet vote x (γ_x measured ≈ 0.10). The vote compares
-  // moments in metres with unitless normals, so how far away the walls are
-  // matters; the Gelfand matrix names the same direction the weakest.
+  // A closed 12 m hall: its end walls are 6 m away and constrain x, only
+  // less than the side walls 3 m away constrain y. Gelfand names x the
+  // weakest axis; the default (soft) vote reads x as the lowest translation
+  // confidence without flagging it (measured γ_x ≈ 0.21 against the 0.1
+  // threshold). The paper's six-way vote at L = 1 m compares moments in
+  // metres with unitless normals: only returns within ~1 m of the end walls'
+  // feet vote x, so it flags the closed hall (γ_x measured ≈ 0.10 < 0.3).
   const auto scan = CastScan(BoxRoom(12.0, 6.0), kRoomSensor_C, kRays, kMaxRange_m);
   const auto corr = SensorRelative(scan, Placement{}, kRoomSensor_C);
   const ObservabilityDiagnostics d = AnalyzeObservability(corr, ObservabilityParams{});
   RecordProperty("gamma", Describe(d.gamma));
-  EXPECT_EQ(d.weak, Weak({Axis::kX})) << Describe(d.gamma);
+  EXPECT_EQ(d.weak, Weak({})) << Describe(d.gamma);
+  EXPECT_LT(d.gamma(0), d.gamma(1));
+  EXPECT_LT(d.gamma(0), d.gamma(2));
   EXPECT_EQ(d.gelfand_weakest_axis, Axis::kX);
   EXPECT_TRUE(std::isfinite(d.gelfand_condition_number));
+
+  ObservabilityParams six_way;
+  six_way.vote = LabelVote::kSixWay;
+  six_way.weak_confidence_threshold = 0.3;
+  const ObservabilityDiagnostics paper = AnalyzeObservability(corr, six_way);
+  EXPECT_EQ(paper.weak, Weak({Axis::kX})) << Describe(paper.gamma);
 }
 
 TEST(DirectionConfidenceTest, OpenPlaneLeavesInPlaneMotionWeak) {
@@ -457,6 +466,33 @@ TEST(ConfidenceFromCountsTest, ClampsToUnitAndScalesByAxisCount) {
   EXPECT_EQ(none.gamma, Vector6d::Zero().eval());
 }
 
+TEST(ConfidenceFromCountsTest, PerGroupSharesVotesWithinTranslationAndRotation) {
+  // Translations share 1 + 2 + 3 = 6 votes, rotations 4 + 5 + 15 = 24:
+  // γ = 3 N_i / N_group, clamped.
+  const DirectionConfidence c = ConfidenceFromCounts({1, 2, 3, 4, 5, 15}, LabelVote::kPerGroup);
+  const Vector6d expected = (Vector6d() << 0.5, 1.0, 1.0, 0.5, 0.625, 1.0).finished();
+  EXPECT_TRUE(c.gamma.isApprox(expected, 1e-12)) << c.gamma.transpose();
+  EXPECT_EQ(c.num_labelled, 24);
+  // A group without votes reads 0 whatever the other has.
+  EXPECT_EQ(ConfidenceFromCounts({0, 0, 0, 3, 3, 3}, LabelVote::kPerGroup).gamma,
+            (Vector6d() << 0, 0, 0, 1, 1, 1).finished());
+}
+
+TEST(ConfidenceFromCountsTest, SoftVoteSplitsEachCorrespondenceByItsInformation) {
+  // Two floor returns, n = z: translation votes all go to z. Rotation:
+  // C = p × z = (p_y, −p_x, 0), split by squares. A return at (3, 0) gives
+  // all of its rotation vote to pitch; one at (3, 3) half to roll and half
+  // to pitch. Shares: roll 0.5/2, pitch 1.5/2, yaw 0 → γ = 3 × share.
+  std::vector<PlaneCorrespondence> corr = {{{3.0, 0.0, -1.0}, Eigen::Vector3d::UnitZ(), 1.0},
+                                           {{3.0, 3.0, -1.0}, Eigen::Vector3d::UnitZ(), 1.0}};
+  const DirectionConfidence c = ComputeDirectionConfidence(corr, 1.0, LabelVote::kSoft);
+  const Vector6d expected = (Vector6d() << 0, 0, 1, 0.75, 1, 0).finished();
+  EXPECT_TRUE(c.gamma.isApprox(expected, 1e-12)) << c.gamma.transpose();
+  EXPECT_EQ(c.num_labelled, 2);
+  // The soft vote does not depend on L (each group is normalised alone).
+  EXPECT_TRUE(ComputeDirectionConfidence(corr, 7.0, LabelVote::kSoft).gamma.isApprox(expected, 1e-12));
+}
+
 TEST(ConfidenceFromCountsTest, CountsOneLabelPerPlanarCorrespondence) {
   const std::vector<PlaneCorrespondence> corr = {
       {{3.0, 0.0, 0.0}, Eigen::Vector3d::UnitX(), 1.0},  // C = 0: x
@@ -533,22 +569,28 @@ TEST(ObservabilityParamsTest, ValidateNamesFieldValueAndRule) {
   }
 }
 
-TEST(ObservabilityDiagnosticsTest, CsvRowMatchesHeader) {
+TEST(ObservabilityDiagnosticsTest, ValuesMatchColumns) {
   const auto scan = CastScan(Corridor(), kCorridorSensor_C, kRays, kMaxRange_m);
   const ObservabilityDiagnostics d = AnalyzeObservability(
       SensorRelative(scan, Placement{}, kCorridorSensor_C), ObservabilityParams{});
-  const std::string header = ObservabilityDiagnostics::CsvHeader();
-  const std::string row = d.CsvRow();
-  const auto columns = [](const std::string& s) { return 1 + std::count(s.begin(), s.end(), ','); };
-  EXPECT_EQ(columns(header), 28);  // 6 γ + 6 flags + 6 counts + 2 totals + 6 λ + 2
-  EXPECT_EQ(columns(row), columns(header));
-  EXPECT_THAT(header,
-              StartsWith("gamma_x,gamma_y,gamma_z,gamma_roll,gamma_pitch,gamma_yaw,weak_x"));
-  EXPECT_THAT(header, EndsWith("gelfand_lambda_6,gelfand_condition,gelfand_weakest_axis"));
-  EXPECT_THAT(row, StartsWith("0,1,1,"));  // γ_x = 0, γ_y = γ_z = 1
-  EXPECT_THAT(row, HasSubstr(",1,0,0,0,0,0,0,"));  // weak: x only, then labels_x = 0
-  EXPECT_THAT(row, EndsWith(",inf,x"));
-  EXPECT_EQ(d.num_correspondences, static_cast<int>(scan.size()));
+  const std::vector<std::string> columns = ObservabilityDiagnostics::ColumnNames();
+  const std::vector<double> values = d.Values();
+  ASSERT_EQ(columns.size(), 28u);  // 6 γ + 6 flags + 6 counts + 2 totals + 6 λ + 2
+  ASSERT_EQ(values.size(), columns.size());
+  EXPECT_EQ(columns[0], "gamma_x");
+  EXPECT_EQ(columns[5], "gamma_yaw");
+  EXPECT_EQ(columns[6], "weak_x");
+  EXPECT_EQ(columns[27], "gelfand_weakest_axis");
+  // The corridor along x: γ_x = 0, γ_y = γ_z = 1, only x flagged, no x labels.
+  EXPECT_EQ(values[0], 0.0);
+  EXPECT_EQ(values[1], 1.0);
+  EXPECT_EQ(values[2], 1.0);
+  EXPECT_EQ(values[6], 1.0);
+  for (int i = 7; i < 12; ++i) EXPECT_EQ(values[i], 0.0) << columns[i];
+  EXPECT_EQ(values[12], 0.0);
+  EXPECT_TRUE(std::isinf(values[26]));
+  EXPECT_EQ(values[27], 0.0);  // x
+  EXPECT_EQ(values[18], static_cast<double>(scan.size()));
 }
 
 }  // namespace

@@ -21,6 +21,11 @@ if(TARGET gauntlet_harness)
   gauntlet_test(harness_runner_test
     SOURCES runner_test.cpp
     LIBS gauntlet_harness nlohmann_json::nlohmann_json)
+  # The LiDAR-inertial odometry in the run loop: accuracy against dead
+  # reckoning, the baseline identity, replay, diagnostics, loader checks.
+  gauntlet_test(harness_lidar_inertial_test
+    SOURCES lidar_inertial_test.cpp
+    LIBS gauntlet_harness)
   # The LiDAR's scenario fields and the degradation types, against the
   # real catalog (presets, checks).
   gauntlet_test(harness_scenario_lidar_test

@@ -90,11 +90,11 @@ inline RunReport SampleReport(double seconds = 10.0) {
     so.seeds.push_back(
         {report.seeds[i],
          {{"ate_rmse_m", so_ate[i]}, {"endpoint_drift_pct", 0.5}, {"nees", so_nees[i]}},
-         DriftingEstimate(report.truth[i], 0.01)});
+         DriftingEstimate(report.truth[i], 0.01), {}, {}});
     dr.seeds.push_back(
         {report.seeds[i],
          {{"ate_rmse_m", 2.0 + static_cast<double>(i)}, {"endpoint_drift_pct", 10.0}},
-         DriftingEstimate(report.truth[i], 0.2)});
+         DriftingEstimate(report.truth[i], 0.2), {}, {}});
   }
   report.estimators = {so, dr};
   report.assertions = {

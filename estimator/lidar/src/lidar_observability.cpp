@@ -1,12 +1,10 @@
 #include "gauntlet/estimator/lidar_observability.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <sstream>
-#include <system_error>
 
 #include <Eigen/Eigenvalues>
 
@@ -16,15 +14,6 @@ namespace {
 // A spread at or below this many ulps of the coordinates' magnitude is
 // round-off of the centroid, not geometry: the points coincide.
 constexpr double kCoincidentUlps = 64.0;
-
-std::string FormatDouble(double value) {
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  if (std::isnan(value)) return "nan";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  if (result.ec != std::errc()) return "nan";
-  return std::string(buffer, result.ptr);
-}
 
 // J_i = [n; (p × n)/L], the Jacobian of the point-to-plane residual
 // n · (R p + t − q) with respect to [δt; δθ] at the identity, 6-axis order.
@@ -141,29 +130,80 @@ Axis DominantAxis(const Vector6d& v) {
   return static_cast<Axis>(best);
 }
 
-DirectionConfidence ConfidenceFromCounts(const std::array<int, 6>& label_counts) {
+std::string_view ToString(LabelVote vote) {
+  switch (vote) {
+    case LabelVote::kSixWay: return "six_way";
+    case LabelVote::kPerGroup: return "per_group";
+    case LabelVote::kSoft: return "soft";
+  }
+  return "unknown";
+}
+
+DirectionConfidence ConfidenceFromCounts(const std::array<int, 6>& label_counts, LabelVote vote) {
   DirectionConfidence out;
   out.label_counts = label_counts;
-  for (int n : label_counts) out.num_labelled += n;
-  if (out.num_labelled <= 0) return out;
-  // "Adaptive State Direction": γ_i = |O| N_i / N_total, |O| = 6, clamped so
-  // an axis with more than its uniform share still reads 1.
-  for (int i = 0; i < 6; ++i) {
-    const double share = 6.0 * label_counts[static_cast<std::size_t>(i)] / out.num_labelled;
-    out.gamma(i) = std::clamp(share, 0.0, 1.0);
+  // "Adaptive State Direction": γ_i = |O| N_i / N_total over the axes O that
+  // share the votes, clamped so an axis with more than its uniform share
+  // still reads 1.
+  const auto share = [&](int first, int count) {
+    int total = 0;
+    for (int i = first; i < first + count; ++i) total += label_counts[static_cast<std::size_t>(i)];
+    if (total <= 0) return 0;
+    for (int i = first; i < first + count; ++i) {
+      const double g = static_cast<double>(count) * label_counts[static_cast<std::size_t>(i)] / total;
+      out.gamma(i) = std::clamp(g, 0.0, 1.0);
+    }
+    return total;
+  };
+  if (vote == LabelVote::kSixWay) {
+    out.num_labelled = share(0, 6);
+  } else {
+    out.num_labelled = std::max(share(0, 3), share(3, 3));
   }
   return out;
 }
 
 DirectionConfidence ComputeDirectionConfidence(std::span<const PlaneCorrespondence> correspondences,
-                                               double moment_scale_m) {
+                                               double moment_scale_m, LabelVote vote) {
   std::array<int, 6> counts{};
+  Vector6d soft = Vector6d::Zero();
+  int labelled = 0;
   for (const PlaneCorrespondence& c : correspondences) {
     const Vector6d obs = ObservabilityVector(c, moment_scale_m);
     if (!(obs.maxCoeff() > 0.0)) continue;  // no planarity, no label
-    ++counts[static_cast<std::size_t>(Index(DominantAxis(obs)))];
+    ++labelled;
+    if (vote == LabelVote::kSixWay) {
+      ++counts[static_cast<std::size_t>(Index(DominantAxis(obs)))];
+      continue;
+    }
+    for (int first : {0, 3}) {
+      const Eigen::Vector3d group = obs.segment<3>(first);
+      // A normal through the sensor has no moment and constrains no rotation.
+      if (!(group.maxCoeff() > 0.0)) continue;
+      if (vote == LabelVote::kSoft) {
+        soft.segment<3>(first) += group.cwiseAbs2() / group.squaredNorm();
+      } else {
+        Vector6d only = Vector6d::Zero();
+        only.segment<3>(first) = group;
+        ++counts[static_cast<std::size_t>(Index(DominantAxis(only)))];
+      }
+    }
   }
-  return ConfidenceFromCounts(counts);
+  DirectionConfidence out;
+  if (vote == LabelVote::kSoft) {
+    // γ from the fractional votes, as ConfidenceFromCounts does from counts.
+    for (int first : {0, 3}) {
+      const double total = soft.segment<3>(first).sum();
+      if (!(total > 0.0)) continue;
+      for (int i = first; i < first + 3; ++i) out.gamma(i) = std::clamp(3.0 * soft(i) / total, 0.0, 1.0);
+    }
+    for (int i = 0; i < 6; ++i) counts[static_cast<std::size_t>(i)] = static_cast<int>(std::lround(soft(i)));
+    out.label_counts = counts;
+  } else {
+    out = ConfidenceFromCounts(counts, vote);
+  }
+  out.num_labelled = labelled;
+  return out;
 }
 
 Axis AlignmentRisk::WeakestAxis() const {
@@ -209,44 +249,37 @@ Matrix6d ScaleInformation(const Matrix6d& information, const Vector6d& scale) {
   return d.asDiagonal() * information * d.asDiagonal();
 }
 
-std::string ObservabilityDiagnostics::CsvHeader() {
-  std::string out;
-  const auto add = [&out](std::string_view name) {
-    if (!out.empty()) out += ',';
-    out += name;
-  };
+std::vector<std::string> ObservabilityDiagnostics::ColumnNames() {
+  std::vector<std::string> out;
   for (std::string_view prefix : {"gamma_", "weak_", "labels_"}) {
-    for (std::string_view axis : kAxisNames) add(std::string(prefix) + std::string(axis));
+    for (std::string_view axis : kAxisNames) out.push_back(std::string(prefix) + std::string(axis));
   }
-  add("num_correspondences");
-  add("num_labelled");
-  for (int k = 1; k <= 6; ++k) add("gelfand_lambda_" + std::to_string(k));
-  add("gelfand_condition");
-  add("gelfand_weakest_axis");
+  out.push_back("num_correspondences");
+  out.push_back("num_labelled");
+  for (int k = 1; k <= 6; ++k) out.push_back("gelfand_lambda_" + std::to_string(k));
+  out.push_back("gelfand_condition");
+  out.push_back("gelfand_weakest_axis");
   return out;
 }
 
-std::string ObservabilityDiagnostics::CsvRow() const {
-  std::string out;
-  const auto add = [&out](const std::string& value) {
-    if (!out.empty()) out += ',';
-    out += value;
-  };
-  for (int i = 0; i < 6; ++i) add(FormatDouble(gamma(i)));
-  for (bool w : weak) add(w ? "1" : "0");
-  for (int n : label_counts) add(std::to_string(n));
-  add(std::to_string(num_correspondences));
-  add(std::to_string(num_labelled));
-  for (int k = 0; k < 6; ++k) add(FormatDouble(gelfand_eigenvalues(k)));
-  add(FormatDouble(gelfand_condition_number));
-  add(std::string(kAxisNames[static_cast<std::size_t>(Index(gelfand_weakest_axis))]));
+std::vector<double> ObservabilityDiagnostics::Values() const {
+  std::vector<double> out;
+  out.reserve(28);
+  for (int i = 0; i < 6; ++i) out.push_back(gamma(i));
+  for (bool w : weak) out.push_back(w ? 1.0 : 0.0);
+  for (int n : label_counts) out.push_back(n);
+  out.push_back(num_correspondences);
+  out.push_back(num_labelled);
+  for (int k = 0; k < 6; ++k) out.push_back(gelfand_eigenvalues(k));
+  out.push_back(gelfand_condition_number);
+  out.push_back(Index(gelfand_weakest_axis));
   return out;
 }
 
 ObservabilityDiagnostics AnalyzeObservability(std::span<const PlaneCorrespondence> correspondences,
                                               const ObservabilityParams& params) {
   const DirectionConfidence confidence =
-      ComputeDirectionConfidence(correspondences, params.moment_scale_m);
+      ComputeDirectionConfidence(correspondences, params.moment_scale_m, params.vote);
   const AlignmentRisk risk = ComputeAlignmentRisk(correspondences, params.moment_scale_m);
 
   ObservabilityDiagnostics out;

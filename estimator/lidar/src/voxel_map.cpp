@@ -307,10 +307,15 @@ std::optional<PlaneMatch> VoxelMap::NearestPlane(const Eigen::Vector3d& q_W) con
 }
 
 std::vector<Eigen::Vector3d> VoxelMap::KNearest(const Eigen::Vector3d& q_W, int k) const {
+  return KNearest(q_W, k, params_.neighbour_radius_m);
+}
+
+std::vector<Eigen::Vector3d> VoxelMap::KNearest(const Eigen::Vector3d& q_W, int k,
+                                                double radius_m) const {
   std::vector<Eigen::Vector3d> out;
   const double s = params_.voxel_size_m;
-  const double r = params_.neighbour_radius_m;
-  if (k <= 0 || !HasVoxelKey(q_W, s)) return out;
+  const double r = std::min(radius_m, 3.0 * s);
+  if (k <= 0 || !(r > 0.0) || !HasVoxelKey(q_W, s)) return out;
   const Eigen::Vector3d lo = q_W.array() - r;
   const Eigen::Vector3d hi = q_W.array() + r;
   if (!HasVoxelKey(lo, s) || !HasVoxelKey(hi, s)) return out;

@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "gauntlet/core/diagnostics.h"
 #include "gauntlet/core/frames.h"
 #include "gauntlet/core/messages.h"
 
@@ -18,6 +19,16 @@ namespace gauntlet::estimator {
 // A parameter value from a scenario's `estimators[i].params`.
 using ParamValue = std::variant<bool, double, std::string>;
 using ParamMap = std::map<std::string, ParamValue>;
+
+// A LiDAR as its calibration describes it.
+struct LidarCalibration {
+  std::string name;                 // sensor name, as in LidarScan::sensor
+  Pose X_BS = Pose::Identity();     // sensor in body (extrinsic calibration)
+  double rate_hz = 10.0;            // sweeps per second
+  double min_range_m = 0.0;         // the driver's range limits, m
+  double max_range_m = 0.0;
+  double range_noise_m = 0.0;       // 1σ range noise from the datasheet, m
+};
 
 // What a robot knows before it moves: its calibration and its start state.
 struct EstimatorContext {
@@ -42,10 +53,10 @@ struct EstimatorContext {
   Timestamp t0 = 0;
   Pose X_WB0 = Pose::Identity();
   Eigen::Vector3d v_WB0_W = Eigen::Vector3d::Zero();
+  // The robot's LiDARs, in the scenario's order.
+  std::vector<LidarCalibration> lidars;
 };
 
-// Per-step diagnostics an estimator exposes (for reports), name -> value.
-using Diagnostics = std::map<std::string, double>;
 
 class Estimator {
  public:
@@ -63,8 +74,12 @@ class Estimator {
   virtual void AddImage(const CameraFrame& /*frame*/) {}
   // The latest estimate (at the time of the latest IMU sample).
   virtual StateEstimate Estimate() const = 0;
-  // Diagnostics of the latest step.
-  virtual Diagnostics GetDiagnostics() const { return {}; }
+  // Diagnostics of every update so far (deterministic: no wall-clock
+  // time), or nullptr for an estimator without exteroceptive updates.
+  virtual const DiagnosticsTable* UpdateDiagnostics() const { return nullptr; }
+  // Wall-clock time of each update's stages, s, one row per update (not
+  // deterministic, kept apart from UpdateDiagnostics), or nullptr.
+  virtual const DiagnosticsTable* UpdateTiming() const { return nullptr; }
 
  protected:
   Estimator() = default;
@@ -84,6 +99,9 @@ struct EstimatorType {
   std::string type;
   std::string description;
   std::vector<ParamSpec> params;
+  // It registers LiDAR scans: a scenario must have a LiDAR, and a string
+  // parameter `lidar`, when set, must name one.
+  bool needs_lidar = false;
 };
 
 // Every estimator type the factory can create.

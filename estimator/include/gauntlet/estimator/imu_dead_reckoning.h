@@ -20,7 +20,6 @@ class ImuDeadReckoning final : public Estimator {
   std::string_view name() const override { return name_; }
   void AddImu(const ImuSample& sample) override;
   StateEstimate Estimate() const override;
-  Diagnostics GetDiagnostics() const override;
 
  private:
   using Matrix15d = Eigen::Matrix<double, 15, 15>;

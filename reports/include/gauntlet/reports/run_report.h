@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gauntlet/core/diagnostics.h"
 #include "gauntlet/core/messages.h"
 
 namespace gauntlet::reports {
@@ -47,6 +48,10 @@ struct EstimatorSeedResult {
   std::uint64_t seed = 0;                 // the seed of this run
   std::map<std::string, double> metrics;  // name -> value (NaN = not computable)
   Trajectory estimate;                    // IMU-rate estimate stream
+  // Per-update diagnostics and stage timing (empty for an estimator
+  // without exteroceptive updates).
+  DiagnosticsTable diagnostics;
+  DiagnosticsTable timing;
 };
 
 // One estimator of a scenario over every seed it was run with.

@@ -27,6 +27,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -110,6 +111,31 @@ PlaneCorrespondence MakePlaneCorrespondence(const Pose& X_WB_init,
                                             const Eigen::Vector3d& p_WP_W,
                                             const Eigen::Vector3d& n_W, double planarity);
 
+// How correspondences vote for the axes they constrain.
+enum class LabelVote {
+  // Each correspondence labels the one axis of its largest Obs_i entry among
+  // all six, γ_i = 6 N_i / N_total (the paper as written). The comparison
+  // sets a moment (m, scaled by 1/L) against a unitless normal, so the
+  // answer depends on L: at L = 1 m every return beyond a metre votes for a
+  // rotation and an ordinary room reads weak in all three translations.
+  kSixWay,
+  // Each correspondence labels its largest translation entry and its largest
+  // rotation entry, and each group shares its own votes:
+  // γ_i = 3 N_i / N_trans for translations, 3 N_i / N_rot for rotations.
+  // Independent of L.
+  kPerGroup,
+  // Like kPerGroup, but each correspondence splits its one vote per group
+  // over the group's axes in proportion to the squares of its entries (its
+  // share of the point-to-plane information along each axis), instead of
+  // giving it all to the largest: a floor point constrains roll and pitch
+  // both, a wall point yaw and (a little) roll. Counts are then fractional
+  // (label_counts holds them rounded). The default.
+  kSoft,
+};
+
+// Name of a vote ("six_way", "per_group", "soft").
+std::string_view ToString(LabelVote vote);
+
 // Tunable parameters of the adaptive state direction; a scenario sets them
 // under estimator.<name>.observability.
 struct ObservabilityParams {
@@ -125,7 +151,9 @@ struct ObservabilityParams {
   // An axis whose confidence γ_i is below this is flagged weak and takes a
   // prior from another source. [0, 1]. At the defaults a closed 6 m × 5 m
   // room reads ≥ 0.39 on every axis and a corridor's axis reads 0.
-  double weak_confidence_threshold = 0.3;
+  double weak_confidence_threshold = 0.1;
+  // How correspondences vote (LabelVote).
+  LabelVote vote = LabelVote::kSoft;
 
   // Throws InputError naming the field, the value and the rule.
   void Validate(const SourceLocation& where = {},
@@ -148,15 +176,16 @@ Axis DominantAxis(const Vector6d& v);
 
 // The six confidences of one scan from its label counts.
 struct DirectionConfidence {
-  // N_i: correspondences labelled with each axis, 6-axis order.
+  // N_i: labels given to each axis, 6-axis order.
   std::array<int, 6> label_counts{};
-  // N_total = Σ N_i; correspondences whose Obs_i is all zero carry no label
-  // and are not counted.
+  // Correspondences that carry a label; those whose Obs_i is all zero
+  // (planarity 0) carry none and are not counted.
   int num_labelled = 0;
-  // γ_i = 6 N_i / N_total clamped to [0, 1] (Super Odometry, "Adaptive State
-  // Direction"):
-  // 1 where an axis gets at least its uniform share of labels. All 0 when
-  // N_total = 0 (nothing constrains anything).
+  // γ_i = |group| N_i / N_group clamped to [0, 1] (Super Odometry, "Adaptive
+  // State Direction"; the group is all six axes for kSixWay, the three
+  // translations or the three rotations for kPerGroup): 1 where an axis gets
+  // at least its uniform share of labels. 0 in a group without labels
+  // (nothing constrains it).
   Vector6d gamma = Vector6d::Zero();
 
   // Σ_cov = diag(γ_trans, γ_rot), ibid. A confidence in [0, 1] per axis,
@@ -166,13 +195,17 @@ struct DirectionConfidence {
   Matrix6d SigmaCov() const { return gamma.asDiagonal(); }
 };
 
-// γ from label counts (each ≥ 0).
-DirectionConfidence ConfidenceFromCounts(const std::array<int, 6>& label_counts);
+// γ from label counts (each ≥ 0) under a vote; num_labelled is Σ N_i for
+// kSixWay and the larger group total for kPerGroup.
+DirectionConfidence ConfidenceFromCounts(const std::array<int, 6>& label_counts,
+                                         LabelVote vote = LabelVote::kSixWay);
 
-// Labels each correspondence by DominantAxis(ObservabilityVector(c, L)) and
-// returns the counts and γ.
+// Labels each correspondence (kSixWay: DominantAxis(ObservabilityVector(c,
+// L)); kPerGroup: the dominant translation and the dominant rotation entry)
+// and returns the counts and γ.
 DirectionConfidence ComputeDirectionConfidence(std::span<const PlaneCorrespondence> correspondences,
-                                               double moment_scale_m = 1.0);
+                                               double moment_scale_m = 1.0,
+                                               LabelVote vote = LabelVote::kSixWay);
 
 // The Gelfand alignment-risk matrix of a scan and its eigen-analysis
 // (Super Odometry supplementary "Predicting Alignment Risk in Point Cloud
@@ -223,8 +256,9 @@ InformationSplit SplitInformation(const Vector6d& gamma);
 // result stays symmetric positive semi-definite. 6-axis order; scale ≥ 0.
 Matrix6d ScaleInformation(const Matrix6d& information, const Vector6d& scale);
 
-// Everything the adaptive state direction decided about one scan, as a later
-// estimator writes it to diagnostics.<estimator>.csv (one row per scan).
+// Everything the adaptive state direction decided about one scan, as the
+// LiDAR-inertial odometry writes it to diagnostics.<estimator>.csv (one row
+// per scan).
 struct ObservabilityDiagnostics {
   Vector6d gamma = Vector6d::Zero();  // confidences, 6-axis order, [0, 1]
   std::array<bool, 6> weak{};         // γ_i < weak_confidence_threshold
@@ -235,14 +269,14 @@ struct ObservabilityDiagnostics {
   double gelfand_condition_number = 0.0;            // λ6/λ1, inf when degenerate
   Axis gelfand_weakest_axis = Axis::kX;             // dominant axis of λ1's eigenvector
 
-  // The CSV columns, comma-separated, no newline:
-  // gamma_<axis>×6, weak_<axis>×6, labels_<axis>×6, num_correspondences,
-  // num_labelled, gelfand_lambda_1..6, gelfand_condition, gelfand_weakest_axis.
-  static std::string CsvHeader();
-  // This scan's values in CsvHeader()'s order, no newline. Doubles in the
-  // shortest form that reads back exactly, "inf" for infinity; weak as 0/1;
-  // the axis by name (kAxisNames).
-  std::string CsvRow() const;
+  // The column names of a diagnostics row: gamma_<axis>×6, weak_<axis>×6,
+  // labels_<axis>×6, num_correspondences, num_labelled,
+  // gelfand_lambda_1..6, gelfand_condition, gelfand_weakest_axis.
+  static std::vector<std::string> ColumnNames();
+  // This scan's values in ColumnNames()'s order: flags as 0/1, counts as
+  // numbers, the condition number +inf when degenerate, the weakest axis by
+  // its 6-axis index (0 x … 5 yaw).
+  std::vector<double> Values() const;
 };
 
 // Runs the whole analysis of one scan with validated params.

@@ -197,6 +197,9 @@ class VoxelMap {
   // Up to k stored points within neighbour_radius_m of q_W (inclusive),
   // nearest first (ties: lexicographic coordinates). Precondition: k ≥ 0.
   std::vector<Eigen::Vector3d> KNearest(const Eigen::Vector3d& q_W, int k) const;
+  // The same within radius_m instead (capped at 3 voxel_size_m; none when
+  // ≤ 0), for a front end whose radius follows the scale of the scene.
+  std::vector<Eigen::Vector3d> KNearest(const Eigen::Vector3d& q_W, int k, double radius_m) const;
 
   // The voxel with this key, or nullptr. Valid until the next non-const call.
   const Voxel* Find(const VoxelKey& key) const;

@@ -1,0 +1,543 @@
+#include "gauntlet/estimator/lidar_inertial_odometry.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <Eigen/Cholesky>
+
+#include "gauntlet/core/axes.h"
+#include "gauntlet/core/error.h"
+
+namespace gauntlet::estimator {
+namespace {
+
+// Floors of the start uncertainty, so the first inertial prior has finite
+// information even when the start state is handed over exactly: 1 mm,
+// 0.1 mrad, 1 mm/s, well below what one scan registers.
+constexpr double kMinPositionSigma_m = 1e-3;
+constexpr double kMinAttitudeSigma_rad = 1e-4;
+constexpr double kMinVelocitySigma_mps = 1e-3;
+constexpr double kMinGyroBiasSigma = 1e-5;   // rad/s
+constexpr double kMinAccelBiasSigma = 1e-4;  // m/s²
+// Sweep poses older than this are dropped: a sweep lasts 0.05–0.1 s.
+constexpr Timestamp kSweepHistory_ns = 500'000'000;
+// A scan with fewer downsampled points than this is not registered (dense
+// smoke, a blocked sensor): the inertial prediction carries on.
+constexpr std::size_t kMinScanPoints = 30;
+// Neighbours of a point-to-line or point-to-point correspondence.
+constexpr int kNeighbours = 5;
+
+// Status codes of the `registration` diagnostics column.
+constexpr double kRegistrationSkipped = -1.0;
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double Num(const ParamMap& m, const char* key) { return std::get<double>(m.at(key)); }
+int Int(const ParamMap& m, const char* key) { return static_cast<int>(std::lround(Num(m, key))); }
+
+double Sq(double x) { return x * x; }
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+std::vector<ParamSpec> LioParamSpecs(bool adaptive) {
+  const LioParams d;
+  std::vector<ParamSpec> specs = {
+      {"lidar", std::string(), 0, 0, "name of the LiDAR to use; empty takes the first"},
+      {"weak_confidence_threshold", d.observability.weak_confidence_threshold, 0.0, 1.0,
+       "an axis whose confidence gamma is below this is flagged weak"},
+      {"direction_vote", std::string("soft"), 0, 0,
+       "how correspondences vote for axes: soft (each splits its vote by its information per axis), "
+       "per_group (largest translation and largest rotation entry) or six_way (one label among all "
+       "six, the paper as written)"},
+      {"moment_scale_m", d.observability.moment_scale_m, 0.01, 100.0,
+       "length L making a moment p x n commensurable with a normal in Obs_i without adaptive scale, m"},
+      {"obscurant_max_range_m", d.obscurants.max_range_m, 0.1, 100.0,
+       "obscurant filter: returns farther than this are never obscurants, m"},
+      {"obscurant_max_intensity_range2", d.obscurants.max_intensity_range2, 0.0, 1e6,
+       "obscurant filter: a return with intensity x range^2 below this is an obscurant"},
+      {"scan_voxel_m", d.scan_voxel_m, 0.05, 5.0, "scan downsampling voxel without adaptive scale, m"},
+      {"neighbour_radius_m", d.neighbour_radius_m, 0.1, 6.0,
+       "radius of the line and point neighbourhoods without adaptive scale, m"},
+      {"edge_curvature", d.edge_curvature, 0.0, 1.0,
+       "points whose scan-line curvature exceeds this are edges, matched to map lines"},
+      {"edge_noise_factor", d.edge_noise_factor, 0.0, 100.0,
+       "an edge point also lies this many range-noise sigmas off its ring neighbours' centroid"},
+      {"max_correspondence_m", d.max_correspondence_m, 0.01, 10.0,
+       "correspondences farther than this from their map feature are dropped, m"},
+      {"map_voxel_m", d.map.voxel_size_m, 0.1, 10.0, "edge of a map voxel (one plane each), m"},
+      {"map_points_per_voxel", static_cast<double>(d.map.max_points_per_voxel), 5.0, 1000.0,
+       "points a map voxel keeps"},
+      {"map_min_planarity", d.map.min_planarity, 0.0, 1.0,
+       "a map voxel's plane is matched only if its planarity (s2 - s3)/s1 is at least this"},
+      {"map_max_range_m", d.map.max_range_m, 10.0, 1000.0, "map voxels farther than this are dropped, m"},
+      {"map_max_age_s", d.map.max_age_s, 0.1, 1e6, "map voxels unseen for this long are dropped, s"},
+      {"map_max_voxels", static_cast<double>(d.map.max_voxels), 1.0, 1e8, "cap on the map's voxel count"},
+      {"lidar_sigma_m", d.registration.lidar_sigma_m, 1e-4, 1.0,
+       "standard deviation of a point-to-plane residual of weight 1, m"},
+      {"loss_scale_m", d.registration.loss_scale_m, 1e-3, 10.0, "scale of the Cauchy loss, m"},
+      {"max_outer_iterations", static_cast<double>(d.registration.max_outer_iterations), 1.0, 50.0,
+       "re-associations per scan"},
+      {"max_solver_iterations", static_cast<double>(d.registration.max_solver_iterations), 1.0, 100.0,
+       "solver iterations per association"},
+      {"static_init_s", d.static_init_s, 0.0, 10.0,
+       "IMU data at rest at the start used to initialise the biases, s; 0 disables"},
+  };
+  if (adaptive) {
+    const std::vector<ParamSpec> switches = {
+        {"adaptive_feature_selection", true, 0, 0, "weight residuals by the PCA shape of their neighbourhood"},
+        {"adaptive_state_direction", true, 0, 0,
+         "weak axes take LiDAR information scaled by gamma and the inertial prior's by 1 - gamma"},
+        {"obscurant_filter", true, 0, 0, "drop returns from smoke, fog and dust before registration"},
+        {"adaptive_scale", true, 0, 0, "scan voxel and neighbour radius follow the scale of the scene"},
+    };
+    specs.insert(specs.begin() + 1, switches.begin(), switches.end());
+  }
+  return specs;
+}
+
+LioParams LioParamsFrom(const ParamMap& m, bool adaptive) {
+  LioParams p;
+  p.lidar = std::get<std::string>(m.at("lidar"));
+  p.adaptive_feature_selection = adaptive && std::get<bool>(m.at("adaptive_feature_selection"));
+  p.adaptive_state_direction = adaptive && std::get<bool>(m.at("adaptive_state_direction"));
+  p.obscurant_filter = adaptive && std::get<bool>(m.at("obscurant_filter"));
+  p.adaptive_scale = adaptive && std::get<bool>(m.at("adaptive_scale"));
+  p.observability.weak_confidence_threshold = Num(m, "weak_confidence_threshold");
+  p.observability.moment_scale_m = Num(m, "moment_scale_m");
+  const std::string vote = std::get<std::string>(m.at("direction_vote"));
+  if (vote == ToString(LabelVote::kSoft)) {
+    p.observability.vote = LabelVote::kSoft;
+  } else if (vote == ToString(LabelVote::kPerGroup)) {
+    p.observability.vote = LabelVote::kPerGroup;
+  } else if (vote == ToString(LabelVote::kSixWay)) {
+    p.observability.vote = LabelVote::kSixWay;
+  } else {
+    throw InputError("direction_vote = " + vote + ": must be soft, per_group or six_way");
+  }
+  p.obscurants.max_range_m = Num(m, "obscurant_max_range_m");
+  p.obscurants.max_intensity_range2 = Num(m, "obscurant_max_intensity_range2");
+  p.scan_voxel_m = Num(m, "scan_voxel_m");
+  p.neighbour_radius_m = Num(m, "neighbour_radius_m");
+  p.max_correspondence_m = Num(m, "max_correspondence_m");
+  p.edge_curvature = Num(m, "edge_curvature");
+  p.edge_noise_factor = Num(m, "edge_noise_factor");
+  p.map.voxel_size_m = Num(m, "map_voxel_m");
+  p.map.max_points_per_voxel = Int(m, "map_points_per_voxel");
+  p.map.min_planarity = Num(m, "map_min_planarity");
+  p.map.max_range_m = Num(m, "map_max_range_m");
+  p.map.max_age_s = Num(m, "map_max_age_s");
+  p.map.max_voxels = static_cast<std::int64_t>(std::llround(Num(m, "map_max_voxels")));
+  p.map.neighbour_radius_m = std::min(p.neighbour_radius_m, 3.0 * p.map.voxel_size_m);
+  p.registration.lidar_sigma_m = Num(m, "lidar_sigma_m");
+  p.registration.loss_scale_m = Num(m, "loss_scale_m");
+  p.registration.max_outer_iterations = Int(m, "max_outer_iterations");
+  p.registration.max_solver_iterations = Int(m, "max_solver_iterations");
+  p.static_init_s = Num(m, "static_init_s");
+  return p;
+}
+
+namespace {
+
+std::vector<std::string> DiagnosticColumns() {
+  std::vector<std::string> c = ObservabilityDiagnostics::ColumnNames();
+  for (std::string_view axis : kAxisNames) c.push_back("direction_prior_" + std::string(axis));
+  for (const char* name :
+       {"num_plane", "num_line", "num_point", "points_in", "points_out_of_range", "points_obscurant",
+        "obscurant_fraction", "points_downsampled", "edge_points", "median_range_m", "scan_voxel_m",
+        "neighbour_radius_m", "moment_scale_m", "map_voxels", "edge_map_voxels", "registration", "outer_iterations", "solver_iterations",
+        "final_cost", "correction_m", "correction_rad", "deskew_outside", "bias_gyro_x", "bias_gyro_y",
+        "bias_gyro_z", "bias_accel_x", "bias_accel_y", "bias_accel_z"}) {
+    c.push_back(name);
+  }
+  return c;
+}
+
+std::vector<std::string> TimingColumns() {
+  return {"preprocess_s", "deskew_s", "downsample_s", "observability_s", "registration_s", "map_update_s",
+          "total_s"};
+}
+
+}  // namespace
+
+LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& params,
+                                             const EstimatorContext& context)
+    : name_(std::move(name)), params_(params), context_(context), map_(params.map), edge_map_(params.map) {
+  if (context_.lidars.empty()) {
+    throw InputError("estimator " + name_ + ": needs a LiDAR; the scenario has none (sensors.lidar)");
+  }
+  if (params_.lidar.empty()) {
+    lidar_ = context_.lidars.front();
+  } else {
+    const auto it = std::find_if(context_.lidars.begin(), context_.lidars.end(),
+                                 [&](const LidarCalibration& l) { return l.name == params_.lidar; });
+    if (it == context_.lidars.end()) {
+      std::string valid;
+      for (const auto& l : context_.lidars) valid += (valid.empty() ? "" : ", ") + l.name;
+      throw InputError("estimator " + name_ + ": lidar = " + params_.lidar +
+                       ": no such LiDAR in the scenario; valid: " + valid);
+    }
+    lidar_ = *it;
+  }
+  const std::string path = "estimators." + name_ + ".params";
+  params_.observability.Validate({}, path);
+  params_.obscurants.Validate({}, path);
+  params_.registration.Validate({}, path);
+  noise_ = {context_.gyro_noise_density, context_.accel_noise_density, context_.gyro_random_walk,
+            context_.accel_random_walk};
+  noise_.Validate();
+  diagnostics_.columns = DiagnosticColumns();
+  timing_.columns = TimingColumns();
+}
+
+Pose LidarInertialOdometry::BodyPose(const NavState& state) const {
+  return MakePose(state.R_WI, state.p_WI_W) * context_.X_BI.inverse();
+}
+
+Eigen::Matrix<double, 6, 15> LidarInertialOdometry::PoseJacobian(const NavState& state) const {
+  // X_WB = X_WI X_IB: ρ_B = R_WBᵀ (δp − R_WI [p_IB]× δφ), φ_B = R_BI δφ.
+  const Pose X_IB = context_.X_BI.inverse();
+  const Eigen::Matrix3d R_WB = state.R_WI * X_IB.linear();
+  Eigen::Matrix<double, 6, 15> J = Eigen::Matrix<double, 6, 15>::Zero();
+  J.block<3, 3>(0, 6) = R_WB.transpose();
+  J.block<3, 3>(0, 0) = -R_WB.transpose() * state.R_WI * Skew(X_IB.translation());
+  J.block<3, 3>(3, 0) = context_.X_BI.linear();
+  return J;
+}
+
+void LidarInertialOdometry::Reset(const NavState& state, const Matrix15d& P, Timestamp t) {
+  state_k_ = state;
+  current_ = state;
+  P_k_ = 0.5 * (P + P.transpose());
+  preintegration_.emplace(bias_gyro_, bias_accel_, noise_);
+  sweep_poses_.clear();
+  sweep_poses_.push_back({t, BodyPose(state) * lidar_.X_BS});
+}
+
+void LidarInertialOdometry::AddImu(const ImuSample& sample) {
+  if (!started_) {
+    started_ = true;
+    last_ = sample;
+    NavState start;
+    const Pose X_WI = context_.X_WB0 * context_.X_BI;
+    start.R_WI = X_WI.linear();
+    start.p_WI_W = X_WI.translation();
+    // Lever arm: the IMU moves with v_I = v_B + R_WB (w_B × p_BI).
+    const Eigen::Vector3d w_B = context_.X_BI.linear() * sample.w_I;
+    start.v_WI_W = context_.v_WB0_W + context_.X_WB0.linear() * w_B.cross(context_.X_BI.translation());
+    // The body's start errors mapped to the IMU's error state (as in
+    // imu_dead_reckoning.cpp), with the floors above.
+    Eigen::Matrix<double, 9, 9> body = Eigen::Matrix<double, 9, 9>::Zero();
+    body.block<3, 3>(0, 0).diagonal().setConstant(
+        Sq(std::max(context_.initial_attitude_sigma_rad, kMinAttitudeSigma_rad)));
+    body.block<3, 3>(3, 3).diagonal().setConstant(
+        Sq(std::max(context_.initial_velocity_sigma_mps, kMinVelocitySigma_mps)));
+    body.block<3, 3>(6, 6).diagonal().setConstant(
+        Sq(std::max(context_.initial_position_sigma_m, kMinPositionSigma_m)));
+    Eigen::Matrix<double, 9, 9> J = Eigen::Matrix<double, 9, 9>::Identity();
+    J.block<3, 3>(0, 0) = context_.X_BI.linear().transpose();
+    J.block<3, 3>(6, 0) = -context_.X_WB0.linear() * Skew(context_.X_BI.translation());
+    Matrix15d P = Matrix15d::Zero();
+    P.block<9, 9>(0, 0) = J * body * J.transpose();
+    P.block<3, 3>(9, 9).diagonal().setConstant(
+        Sq(std::max(context_.initial_gyro_bias_sigma, kMinGyroBiasSigma)));
+    P.block<3, 3>(12, 12).diagonal().setConstant(
+        Sq(std::max(context_.initial_accel_bias_sigma, kMinAccelBiasSigma)));
+    Reset(start, P, sample.t);
+    // Static initialisation only for a robot told it starts at rest.
+    initialised_ = !(params_.static_init_s > 0.0 && context_.v_WB0_W.norm() < 1e-6);
+    if (!initialised_) static_window_.push_back(sample);
+    return;
+  }
+  if (sample.t <= last_.t) return;
+  preintegration_->Integrate(last_, sample);
+  last_ = sample;
+  current_ = preintegration_->Predict(state_k_);
+  sweep_poses_.push_back({sample.t, BodyPose(current_) * lidar_.X_BS});
+  while (sweep_poses_.size() > 2 && sweep_poses_.front().t < sample.t - kSweepHistory_ns) {
+    sweep_poses_.pop_front();
+  }
+  if (!initialised_) {
+    static_window_.push_back(sample);
+    if (ToSeconds(sample.t - static_window_.front().t) >= params_.static_init_s) FinishStaticInit();
+  }
+}
+
+void LidarInertialOdometry::FinishStaticInit() {
+  initialised_ = true;
+  std::vector<ImuSample> window;
+  window.swap(static_window_);
+  StaticInitOptions options = StaticInitOptionsFor(noise_, context_.imu_rate_hz);
+  options.min_samples = std::max(2, static_cast<int>(window.size()) - 1);
+  const StaticInitResult r = StaticInitialisation(window, options);
+  if (!r.ok()) return;  // moving: keep the zero biases and the propagation
+  // At rest the gyro reads its bias; with the attitude known from the
+  // surveyed start, the accelerometer's mean minus gravity in I is its bias
+  // on all three axes.
+  Eigen::Vector3d a_mean = Eigen::Vector3d::Zero();
+  for (const ImuSample& s : window) a_mean += s.a_I;
+  a_mean /= static_cast<double>(window.size());
+  const NavState& start = state_k_;
+  const Eigen::Vector3d bias_gyro = r.bias_gyro;
+  const Eigen::Vector3d bias_accel = a_mean + start.R_WI.transpose() * GravityW();
+  // A smooth start (a ramp of constant acceleration, a steady turn) passes
+  // the variance tests of a static window but reads as a bias far beyond
+  // what the IMU is said to have: beyond 5σ of the prior spread and of the
+  // white noise of an N-sample mean, the window is motion, not bias.
+  const double n = static_cast<double>(window.size());
+  const double rate = context_.imu_rate_hz;
+  const double gyro_limit = 5.0 * std::hypot(std::max(context_.initial_gyro_bias_sigma, kMinGyroBiasSigma),
+                                             noise_.gyro_noise_density * std::sqrt(rate / n));
+  const double accel_limit = 5.0 * std::hypot(std::max(context_.initial_accel_bias_sigma, kMinAccelBiasSigma),
+                                              noise_.accel_noise_density * std::sqrt(rate / n));
+  if (bias_gyro.cwiseAbs().maxCoeff() > gyro_limit || bias_accel.cwiseAbs().maxCoeff() > accel_limit) return;
+  bias_gyro_ = bias_gyro;
+  bias_accel_ = bias_accel;
+  // The restarted state: the start pose at rest now, biases known to the
+  // white noise of their means (σ √rate / √N).
+  NavState rest = start;
+  rest.v_WI_W.setZero();
+  Matrix15d P = P_k_;
+  P.block<3, 15>(9, 0).setZero();
+  P.block<15, 3>(0, 9).setZero();
+  P.block<3, 15>(12, 0).setZero();
+  P.block<15, 3>(0, 12).setZero();
+  P.block<3, 3>(9, 9).diagonal().setConstant(
+      std::max(Sq(noise_.gyro_noise_density) * rate / n, Sq(kMinGyroBiasSigma)));
+  P.block<3, 3>(12, 12).diagonal().setConstant(
+      std::max(Sq(noise_.accel_noise_density) * rate / n, Sq(kMinAccelBiasSigma)));
+  Reset(rest, P, last_.t);
+}
+
+Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius_m,
+                                                 std::vector<PlaneCorrespondence>* planes) const {
+  Correspondences out;
+  out.planes.reserve(scan_S_.size());
+  const Pose X_WS = X_WB * lidar_.X_BS;
+  const Eigen::Matrix3d R_BS = lidar_.X_BS.linear();
+  const Eigen::Matrix3d R_BW = X_WB.linear().transpose();
+  const bool afs = params_.adaptive_feature_selection;
+  const double gate = params_.max_correspondence_m;
+  const auto add_plane = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_W,
+                             const Eigen::Vector3d& n_W, const FeatureWeights& shape) {
+    out.planes.push_back({p_S, q_W, n_W, afs ? 2.0 * shape.w_plane : 1.0});
+    if (planes != nullptr) planes->push_back({R_BS * p_S, R_BW * n_W, shape.planarity});
+  };
+  // A point against the PCA shape of its nearest map neighbours: the
+  // dominant shape, each weight over its largest value. `lines` is false
+  // for surface points: a line-like neighbourhood of a surface point is a
+  // ring's arc, not structure, and is not matched.
+  const auto match_neighbours = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_W,
+                                    const VoxelMap& map, bool lines) {
+    const std::vector<Eigen::Vector3d> nn = map.KNearest(q_W, kNeighbours, radius_m);
+    if (nn.size() < 3) return;
+    const FeatureWeights shape = PcaWeights(nn);
+    if (!shape.ok()) return;
+    const double line = shape.w_line, plane = 2.0 * shape.w_plane, point = 3.0 * shape.w_point;
+    if (line > plane && line > point) {
+      if (!lines) return;
+      const Eigen::Vector3d d = shape.line_direction;
+      const Eigen::Vector3d e = q_W - shape.centroid;
+      if ((e - d * d.dot(e)).norm() <= gate) out.lines.push_back({p_S, shape.centroid, d, afs ? line : 1.0});
+    } else if (plane >= point) {
+      if (std::abs(shape.normal.dot(q_W - shape.centroid)) <= gate) add_plane(p_S, shape.centroid, shape.normal, shape);
+    } else if ((q_W - nn.front()).norm() <= gate) {
+      out.points.push_back({p_S, nn.front(), afs ? point : 1.0});
+    }
+  };
+  // Surface points: the voxel plane, else their neighbours in the surface map.
+  for (const Eigen::Vector3d& p_S : scan_S_) {
+    const Eigen::Vector3d q_W = X_WS * p_S;
+    if (const auto m = map_.NearestPlane(q_W); m && std::abs(m->signed_distance_m) <= gate) {
+      add_plane(p_S, m->centroid_W, m->normal_W, m->shape);
+      continue;
+    }
+    match_neighbours(p_S, q_W, map_, false);
+  }
+  // Edge points: their neighbours in the edge map.
+  for (const Eigen::Vector3d& p_S : edges_S_) match_neighbours(p_S, X_WS * p_S, edge_map_, true);
+  return out;
+}
+
+void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
+  if (!started_ || scan.sensor != lidar_.name) return;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  std::vector<double> row(diagnostics_.columns.size(), kNaN);
+  const auto set = [&](const char* column, double value) {
+    row[static_cast<std::size_t>(diagnostics_.Column(column))] = value;
+  };
+
+  // 1. Preprocess.
+  std::vector<LidarPoint> points = scan.points;
+  const PreprocessStats pre = PreprocessScan(points, lidar_.min_range_m, lidar_.max_range_m,
+                                             params_.obscurant_filter ? &params_.obscurants : nullptr);
+  set("points_in", pre.input);
+  set("points_out_of_range", pre.out_of_range);
+  set("points_obscurant", pre.obscurant);
+  const int in_range = pre.input - pre.out_of_range;
+  set("obscurant_fraction", in_range > 0 ? static_cast<double>(pre.obscurant) / in_range : 0.0);
+  const auto t1 = Clock::now();
+
+  // 2. Deskew into the sensor frame at the latest IMU time.
+  const Timestamp t_ref = last_.t;
+  const std::vector<StampedPose> poses(sweep_poses_.begin(), sweep_poses_.end());
+  const DeskewResult deskew = Deskew(poses, scan.t_start, t_ref, points);
+  set("deskew_outside", deskew.num_outside);
+  const auto t2 = Clock::now();
+
+  // 3. Scale and downsampling.
+  const double median_range = MedianRange(points);
+  ScaleChoice scale{params_.scan_voxel_m, params_.neighbour_radius_m, params_.observability.moment_scale_m};
+  if (params_.adaptive_scale) scale = ChooseScale(median_range, params_.scale);
+  set("median_range_m", median_range);
+  set("scan_voxel_m", scale.scan_voxel_m);
+  set("neighbour_radius_m", scale.neighbour_radius_m);
+  set("moment_scale_m", scale.moment_scale_m);
+  // Edges by scan-line curvature, then each class downsampled on its own.
+  const ScanLineShape shape = ComputeScanLineShape(points);
+  const double min_edge_offset = params_.edge_noise_factor * lidar_.range_noise_m;
+  std::vector<Eigen::Vector3d> surfaces, edges;
+  surfaces.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d p(points[i].x, points[i].y, points[i].z);
+    (IsEdge(shape, i, params_.edge_curvature, min_edge_offset) ? edges : surfaces).push_back(p);
+  }
+  scan_S_ = VoxelDownsample(surfaces, scale.scan_voxel_m);
+  edges_S_ = VoxelDownsample(edges, scale.scan_voxel_m);
+  set("points_downsampled", static_cast<double>(scan_S_.size() + edges_S_.size()));
+  set("edge_points", static_cast<double>(edges_S_.size()));
+  const auto t3 = Clock::now();
+
+  const Pose X_pred = BodyPose(current_);
+  auto t4 = t3, t5 = t3;
+  Pose X_WB = X_pred;
+  set("registration", kRegistrationSkipped);
+  if (initialised_ && map_.num_voxels() > 0 && scan_S_.size() + edges_S_.size() >= kMinScanPoints) {
+    // 4. Associate at the prediction; the adaptive state direction.
+    std::vector<PlaneCorrespondence> planes;
+    Correspondences first = Associate(X_pred, scale.neighbour_radius_m, &planes);
+    ObservabilityParams observability = params_.observability;
+    observability.moment_scale_m = scale.moment_scale_m;
+    const ObservabilityDiagnostics obs = AnalyzeObservability(planes, observability);
+    const std::vector<double> obs_values = obs.Values();
+    std::copy(obs_values.begin(), obs_values.end(), row.begin());
+    std::optional<InformationSplit> split;
+    InformationSplit applied;
+    applied.lidar.setOnes();
+    bool any_weak = false;
+    for (int i = 0; i < 6; ++i) {
+      const bool take_prior = params_.adaptive_state_direction && obs.weak[static_cast<std::size_t>(i)];
+      if (take_prior) {
+        applied.lidar(i) = std::clamp(obs.gamma(i), 0.0, 1.0);
+        applied.prior(i) = 1.0 - applied.lidar(i);
+        any_weak = true;
+      }
+      row[static_cast<std::size_t>(diagnostics_.Column("direction_prior_" +
+                                                       std::string(kAxisNames[static_cast<std::size_t>(i)])))] =
+          take_prior ? 1.0 : 0.0;
+    }
+    if (any_weak) split = applied;
+    t4 = Clock::now();
+
+    // 5. The joint solve with the inertial prior.
+    const Matrix15d P_pred =
+        preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
+    const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
+    Matrix6d S = J * P_pred * J.transpose();
+    S = 0.5 * (S + S.transpose());
+    const Eigen::LDLT<Matrix6d> S_ldlt(S);
+    Matrix6d info = S_ldlt.solve(Matrix6d::Identity());
+    info = 0.5 * (info + info.transpose());
+
+    ScanRegistrationInput input;
+    input.X_WB_init = X_pred;
+    input.X_BS = lidar_.X_BS;
+    input.prior = PosePrior{X_pred, info};
+    input.split = split;
+    bool first_call = true;
+    const AssociateFn associate = [&](const Pose& X) {
+      if (first_call) {
+        first_call = false;
+        return std::move(first);
+      }
+      return Associate(X, scale.neighbour_radius_m, nullptr);
+    };
+    const ScanRegistrationResult result = RegisterScan(input, associate, params_.registration);
+    set("registration", static_cast<double>(result.status));
+    set("num_plane", result.num_plane);
+    set("num_line", result.num_line);
+    set("num_point", result.num_point);
+    set("outer_iterations", result.outer_iterations);
+    set("solver_iterations", result.solver_iterations);
+    set("final_cost", result.final_cost);
+    t5 = Clock::now();
+
+    // 6. Condition the full state on the registered pose.
+    if (result.status == RegistrationStatus::kOk) {
+      const Vector6d delta = PoseMinus(result.X_WB, X_pred);
+      set("correction_m", delta.head<3>().norm());
+      set("correction_rad", delta.tail<3>().norm());
+      const Eigen::Matrix<double, 15, 6> K = P_pred * J.transpose() * S_ldlt.solve(Matrix6d::Identity());
+      const Eigen::Matrix<double, 15, 1> dx = K * delta;
+      NavState post;
+      const Pose X_WI = result.X_WB * context_.X_BI;
+      post.R_WI = X_WI.linear();
+      post.p_WI_W = X_WI.translation();
+      post.v_WI_W = current_.v_WI_W + dx.segment<3>(3);
+      bias_gyro_ += dx.segment<3>(9);
+      bias_accel_ += dx.segment<3>(12);
+      const Matrix15d P_post = P_pred - K * S * K.transpose() + K * result.covariance * K.transpose();
+      Reset(post, P_post, t_ref);
+      X_WB = result.X_WB;
+    }
+  }
+  if (!initialised_ || map_.num_voxels() == 0 || row[static_cast<std::size_t>(diagnostics_.Column("registration"))] == 0.0) {
+    // 7. The map: the scan at its registered pose (or, before the first
+    // registration, at the prediction).
+    const Pose X_WS = X_WB * lidar_.X_BS;
+    std::vector<Eigen::Vector3d> p_W;
+    p_W.reserve(scan_S_.size());
+    for (const Eigen::Vector3d& p : scan_S_) p_W.push_back(X_WS * p);
+    map_.Update(p_W, X_WS.translation(), t_ref);
+    p_W.clear();
+    for (const Eigen::Vector3d& p : edges_S_) p_W.push_back(X_WS * p);
+    edge_map_.Update(p_W, X_WS.translation(), t_ref);
+  }
+  set("map_voxels", static_cast<double>(map_.num_voxels()));
+  set("edge_map_voxels", static_cast<double>(edge_map_.num_voxels()));
+  for (int i = 0; i < 3; ++i) {
+    row[static_cast<std::size_t>(diagnostics_.Column("bias_gyro_x") + i)] = bias_gyro_(i);
+    row[static_cast<std::size_t>(diagnostics_.Column("bias_accel_x") + i)] = bias_accel_(i);
+  }
+  const auto t6 = Clock::now();
+  diagnostics_.Add(t_ref, std::move(row));
+  timing_.Add(t_ref, {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), Seconds(t3, t4), Seconds(t4, t5),
+                      Seconds(t5, t6), Seconds(t0, t6)});
+}
+
+StateEstimate LidarInertialOdometry::Estimate() const {
+  StateEstimate e;
+  e.t = started_ ? last_.t : context_.t0;
+  if (!started_) {
+    e.X_WB = context_.X_WB0;
+    e.v_WB_W = context_.v_WB0_W;
+    return e;
+  }
+  e.X_WB = BodyPose(current_);
+  const Pose X_IB = context_.X_BI.inverse();
+  e.v_WB_W = current_.v_WI_W + current_.R_WI * (last_.w_I - bias_gyro_).cross(X_IB.translation());
+  const Matrix15d P = preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
+  const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
+  e.covariance = J * P * J.transpose();
+  e.status = EstimatorStatus::kOk;
+  return e;
+}
+
+}  // namespace gauntlet::estimator

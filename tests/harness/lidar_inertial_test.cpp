@@ -1,0 +1,186 @@
+// The LiDAR-inertial odometry in the run loop (estimator/src/
+// lidar_inertial_odometry.cpp, DESIGN §4): on a simulated VLP-16 drive it
+// tracks the office loop where IMU dead reckoning drifts; with its
+// adaptations switched off by parameters super_odometry is lio_no_adaptation
+// byte for byte; a replay of the recorded run gives the live estimate and
+// diagnostics; the per-scan diagnostics file has one row per delivered scan;
+// and the scenario loader rejects a LiDAR estimator without a LiDAR.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "gauntlet/core/error.h"
+#include "gauntlet/harness/runner.h"
+#include "gauntlet/harness/scenario_loader.h"
+#include "gauntlet/reports/diagnostics_csv.h"
+
+namespace gauntlet::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const Catalog& TheCatalog() {
+  static const Catalog catalog = BuildCatalog();
+  return catalog;
+}
+
+constexpr double kDurationS = 8.0;
+
+// 8 s of the office's short loop with a VLP-16 (80 scans): the first leg of
+// the main corridor and the start of the turn into the open plan.
+Scenario OfficeDrive() {
+  const std::string yaml = R"(
+gauntlet: 1
+name: lio_test
+seed: 3
+duration_s: 8
+world: office
+platform: ugv
+route: short_loop
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}
+  - {name: so_off, type: super_odometry,
+     params: {adaptive_feature_selection: false, adaptive_state_direction: false,
+              obscurant_filter: false, adaptive_scale: false}}
+  - {name: lio, type: lio_no_adaptation}
+  - {name: dr, type: imu_dead_reckoning}
+)";
+  return ParseScenario(yaml, "lio_test.yaml", TheCatalog());
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+double Metric(const reports::RunReport& report, const std::string& estimator, const std::string& metric) {
+  for (const auto& e : report.estimators) {
+    if (e.name == estimator) return e.seeds.front().metrics.at(metric);
+  }
+  ADD_FAILURE() << "no estimator " << estimator;
+  return NAN;
+}
+
+class LidarInertialRunTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = fs::temp_directory_path() / ("gauntlet_lio_test." + std::to_string(getpid()));
+    fs::remove_all(out_);
+    RunOptions options;
+    options.out_dir = out_.string();
+    options.record = true;
+    report_ = new reports::RunReport(RunScenario(OfficeDrive(), TheCatalog(), options));
+  }
+  static void TearDownTestSuite() {
+    delete report_;
+    fs::remove_all(out_);
+  }
+  static fs::path out_;
+  static reports::RunReport* report_;
+};
+fs::path LidarInertialRunTest::out_;
+reports::RunReport* LidarInertialRunTest::report_ = nullptr;
+
+TEST_F(LidarInertialRunTest, TracksTheOfficeWhereDeadReckoningDrifts) {
+  // Per scan, ~1500 point-to-plane residuals of 1.5 cm range noise fix the
+  // pose to millimetres; over 8 s (about 6 m) a 5 cm bound leaves room for
+  // the drift of an odometry (< 1 % of the distance). The dead reckoner's
+  // error with this IMU is tens of centimetres after 8 s (ugv_office.yaml):
+  // the LiDAR must do at least 3 times better.
+  const double so = Metric(*report_, "so", "ate_origin_rmse_m");
+  const double lio = Metric(*report_, "lio", "ate_origin_rmse_m");
+  const double dr = Metric(*report_, "dr", "ate_origin_rmse_m");
+  RecordProperty("ate_so_m", std::to_string(so));
+  RecordProperty("ate_lio_m", std::to_string(lio));
+  RecordProperty("ate_dr_m", std::to_string(dr));
+  EXPECT_LT(so, 0.05);
+  EXPECT_LT(lio, 0.05);
+  EXPECT_LT(so, dr / 3.0);
+}
+
+TEST_F(LidarInertialRunTest, AdaptationSwitchedOffIsTheBaselineByteForByte) {
+  EXPECT_EQ(ReadFile(out_ / "estimate.so_off.tum"), ReadFile(out_ / "estimate.lio.tum"));
+  EXPECT_EQ(ReadFile(out_ / "diagnostics.so_off.csv"), ReadFile(out_ / "diagnostics.lio.csv"));
+  // The switches do something: the adaptive estimator differs.
+  EXPECT_NE(ReadFile(out_ / "estimate.so.tum"), ReadFile(out_ / "estimate.lio.tum"));
+}
+
+TEST_F(LidarInertialRunTest, DiagnosticsHaveOneRowPerDeliveredScan) {
+  const DiagnosticsTable d = reports::ReadDiagnosticsCsv(out_ / "diagnostics.so.csv");
+  // Scans end every 0.1 s; the last one ends at 8 s, after the last IMU
+  // sample (7.995 s), so 79 reach the estimator.
+  EXPECT_EQ(d.rows.size(), 79u);
+  for (const char* column : {"gamma_x", "gamma_yaw", "weak_x", "direction_prior_x", "num_plane",
+                             "num_line", "num_point", "points_obscurant", "obscurant_fraction",
+                             "registration", "bias_accel_z"}) {
+    EXPECT_GE(d.Column(column), 0) << column;
+  }
+  // The scans that arrive within the static-initialisation window (0.5 s,
+  // closed by the IMU sample at 0.5 s, which comes before the scan ending
+  // then) only build the map (-1); every later one is registered (status 0,
+  // ok), and the office flags nothing.
+  const int reg = d.Column("registration");
+  for (std::size_t r = 0; r < 4; ++r) EXPECT_EQ(d.rows[r][static_cast<std::size_t>(reg)], -1.0) << "scan " << r;
+  int flagged = 0;
+  for (std::size_t r = 4; r < d.rows.size(); ++r) {
+    EXPECT_EQ(d.rows[r][static_cast<std::size_t>(reg)], 0.0) << "scan " << r;
+    for (int a = 0; a < 6; ++a) flagged += d.rows[r][static_cast<std::size_t>(d.Column("weak_x") + a)] > 0.0;
+  }
+  EXPECT_EQ(flagged, 0);
+  const DiagnosticsTable timing = reports::ReadDiagnosticsCsv(out_ / "timing.so.csv");
+  EXPECT_EQ(timing.rows.size(), d.rows.size());
+  EXPECT_FALSE(fs::exists(out_ / "diagnostics.dr.csv"));  // no updates, no file
+}
+
+TEST_F(LidarInertialRunTest, ReplayGivesTheLiveEstimateAndDiagnostics) {
+  RunOptions options;
+  options.out_dir = (out_ / "replay").string();
+  ReplayRun(out_.string(), TheCatalog(), {}, options);
+  for (const char* f : {"estimate.so.tum", "estimate.lio.tum", "diagnostics.so.csv"}) {
+    EXPECT_EQ(ReadFile(out_ / f), ReadFile(out_ / "replay" / f)) << f;
+  }
+}
+
+TEST(LidarInertialScenarioTest, NeedsALidarAndNamesOnlyOneThatExists) {
+  const std::string base = R"(
+gauntlet: 1
+name: lio_errors
+duration_s: 5
+world: office
+platform: ugv
+route: short_loop
+)";
+  try {
+    ParseScenario(base + "estimators:\n  - {name: so, type: super_odometry}\n", "a.yaml", TheCatalog());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a.yaml:9:"));
+    EXPECT_THAT(e.what(), HasSubstr("estimators[0].type"));
+    EXPECT_THAT(e.what(), HasSubstr("registers LiDAR scans: the scenario needs sensors.lidar"));
+  }
+  try {
+    ParseScenario(base + "sensors:\n  lidar: {preset: vlp16}\nestimators:\n"
+                         "  - {name: so, type: lio_no_adaptation, params: {lidar: lidar7}}\n",
+                  "b.yaml", TheCatalog());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("estimators[0].params.lidar = lidar7"));
+    EXPECT_THAT(e.what(), HasSubstr("no such LiDAR; valid: lidar0"));
+  }
+}
+
+}  // namespace
+}  // namespace gauntlet::harness
