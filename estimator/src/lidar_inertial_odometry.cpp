@@ -86,6 +86,8 @@ std::vector<ParamSpec> LioParamSpecs(bool adaptive) {
        "re-associations per scan"},
       {"max_solver_iterations", static_cast<double>(d.registration.max_solver_iterations), 1.0, 100.0,
        "solver iterations per association"},
+      {"outer_step_tolerance", d.registration.outer_step_tolerance, 0.0, 1.0,
+       "re-association stops once a solve moves the pose by less than this (m and rad together)"},
       {"static_init_s", d.static_init_s, 0.0, 10.0,
        "IMU data at rest at the start used to initialise the biases, s; 0 disables"},
   };
@@ -139,6 +141,7 @@ LioParams LioParamsFrom(const ParamMap& m, bool adaptive) {
   p.registration.loss_scale_m = Num(m, "loss_scale_m");
   p.registration.max_outer_iterations = Int(m, "max_outer_iterations");
   p.registration.max_solver_iterations = Int(m, "max_solver_iterations");
+  p.registration.outer_step_tolerance = Num(m, "outer_step_tolerance");
   p.static_init_s = Num(m, "static_init_s");
   return p;
 }

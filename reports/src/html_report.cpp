@@ -420,6 +420,77 @@ LabelLayout LayoutLabels(const std::vector<TimelineSpan>& spans, const Scale& x,
 
 // Position error of every estimator's primary seed over time, with the
 // timeline spans shaded and labelled.
+// The degradation events and zone visits of a plot over time: shaded bands
+// over the plot, their labels in lanes above it, and their legend entries.
+class TimelineBands {
+ public:
+  static constexpr double kLaneHeight = 16;
+
+  TimelineBands(const RunReport& report, double t_min, double t_max, const Scale& x) : x_(x) {
+    for (const TimelineSpan& span : report.timeline) {
+      if (!(span.to_s >= t_min) || !(span.from_s <= t_max)) continue;
+      spans_.push_back(span);
+      if (span.kind != "zone" && std::find(kinds_.begin(), kinds_.end(), span.kind) == kinds_.end()) {
+        kinds_.push_back(span.kind);
+      }
+    }
+    std::stable_sort(spans_.begin(), spans_.end(), [](const TimelineSpan& a, const TimelineSpan& b) {
+      return a.from_s < b.from_s;
+    });
+    t_min_ = t_min;
+    t_max_ = t_max;
+    labels_ = LayoutLabels(spans_, x_, kMaxLanes);
+  }
+
+  // The plot's top edge, below the label lanes.
+  double top() const { return 10 + kLaneHeight * static_cast<double>(labels_.lanes); }
+
+  // The bands over a plot of this height, with their labels.
+  std::string Svg(double height) const {
+    std::string svg;
+    for (std::size_t i = 0; i < spans_.size(); ++i) {
+      const TimelineSpan& span = spans_[i];
+      const double from = x_.Map(std::max(span.from_s, t_min_));
+      const double to = x_.Map(std::min(span.to_s, t_max_));
+      const std::string tip = span.label + " (" + span.kind + "), " + FormatDouble("%.2f", span.from_s) +
+                              "–" + FormatDouble("%.2f", span.to_s) + " s";
+      svg += "<g><title>" + EscapeXml(tip) + "</title><rect x=\"" + Px(from) + "\" y=\"" + Px(top()) +
+             "\" width=\"" + Px(std::max(to - from, 1.0)) + "\" height=\"" + Px(height) + "\" fill=\"" +
+             Colour(span.kind) + "\" fill-opacity=\"0.16\"/>";
+      const double label_y = 10 + kLaneHeight * static_cast<double>(labels_.lane[i] + 1) - 4;
+      svg += "<line x1=\"" + Px(from) + "\" y1=\"" + Px(label_y - 10) + "\" x2=\"" + Px(from) + "\" y2=\"" +
+             Px(top() + height) + "\" stroke=\"" + Colour(span.kind) +
+             "\" stroke-width=\"1\"/><text class=\"span\" x=\"" + Px(from + 3) + "\" y=\"" + Px(label_y) +
+             "\" fill=\"" + Colour(span.kind) + "\">" + EscapeXml(Shorten(span.label, 24)) + "</text></g>\n";
+    }
+    return svg;
+  }
+
+  // Legend entries: one per degradation kind, then zones.
+  void AddLegend(std::vector<LegendEntry>& legend) const {
+    for (const std::string& kind : kinds_) legend.push_back({kind, Colour(kind), "", true});
+    if (std::any_of(spans_.begin(), spans_.end(), [](const TimelineSpan& s) { return s.kind == "zone"; })) {
+      legend.push_back({"zone", kZoneColour, "", true});
+    }
+  }
+
+ private:
+  static constexpr std::size_t kMaxLanes = 6;
+
+  // Span kinds in order of first appearance get colours; zones are fixed.
+  const char* Colour(const std::string& kind) const {
+    if (kind == "zone") return kZoneColour;
+    const auto k = static_cast<std::size_t>(std::find(kinds_.begin(), kinds_.end(), kind) - kinds_.begin());
+    return kSpanPalette[k % kSpanPalette.size()];
+  }
+
+  Scale x_;
+  double t_min_ = 0.0, t_max_ = 0.0;
+  std::vector<std::string> kinds_;
+  std::vector<TimelineSpan> spans_;
+  LabelLayout labels_;
+};
+
 std::string ErrorPlot(const RunReport& report) {
   const GroundTruthTrajectory* truth = PrimaryTruth(report);
   if (truth == nullptr) return "<p class=\"note\">No ground truth was recorded.</p>\n";
@@ -459,31 +530,10 @@ std::string ErrorPlot(const RunReport& report) {
   const bool clipped = e_max > e_cap;
   if (clipped) e_max = e_cap;
 
-  // Span kinds in order of first appearance get colours; zones are fixed.
-  std::vector<std::string> kinds;
-  std::vector<TimelineSpan> spans;
-  for (const TimelineSpan& span : report.timeline) {
-    if (!(span.to_s >= t_min) || !(span.from_s <= t_max)) continue;
-    spans.push_back(span);
-    if (span.kind != "zone" && std::find(kinds.begin(), kinds.end(), span.kind) == kinds.end()) {
-      kinds.push_back(span.kind);
-    }
-  }
-  std::stable_sort(spans.begin(), spans.end(), [](const TimelineSpan& a, const TimelineSpan& b) {
-    return a.from_s < b.from_s;
-  });
-  const auto span_colour = [&](const std::string& kind) -> const char* {
-    if (kind == "zone") return kZoneColour;
-    const auto k =
-        static_cast<std::size_t>(std::find(kinds.begin(), kinds.end(), kind) - kinds.begin());
-    return kSpanPalette[k % kSpanPalette.size()];
-  };
-
-  constexpr double kLeft = 64, kWidth = 640, kHeight = 300, kLegendWidth = 230, kLaneHeight = 16;
-  constexpr std::size_t kMaxLanes = 6;
+  constexpr double kLeft = 64, kWidth = 640, kHeight = 300, kLegendWidth = 230;
   Scale x{t_min, t_max, kLeft, kLeft + kWidth};
-  const LabelLayout labels = LayoutLabels(spans, x, kMaxLanes);
-  const double top = 10 + kLaneHeight * static_cast<double>(labels.lanes);
+  const TimelineBands bands(report, t_min, t_max, x);
+  const double top = bands.top();
   const double y_step = NiceStep(e_max * 1.05 / 6);
   const Scale y{0.0, y_step * std::ceil(e_max * 1.05 / y_step), top + kHeight, top};
   const double x_step = NiceStep((t_max - t_min) / 10);
@@ -495,36 +545,66 @@ std::string ErrorPlot(const RunReport& report) {
          (report.seeds.empty() ? std::string("?") : std::to_string(report.seeds.front())) +
          "</title>\n";
   svg += ClipPath("clip-err", x, y);
-  for (std::size_t i = 0; i < spans.size(); ++i) {
-    const TimelineSpan& span = spans[i];
-    const double from = x.Map(std::max(span.from_s, t_min));
-    const double to = x.Map(std::min(span.to_s, t_max));
-    const std::string tip = span.label + " (" + span.kind + "), " +
-                            FormatDouble("%.2f", span.from_s) + "–" +
-                            FormatDouble("%.2f", span.to_s) + " s";
-    svg += "<g><title>" + EscapeXml(tip) + "</title><rect x=\"" + Px(from) + "\" y=\"" + Px(top) +
-           "\" width=\"" + Px(std::max(to - from, 1.0)) + "\" height=\"" + Px(kHeight) +
-           "\" fill=\"" + span_colour(span.kind) + "\" fill-opacity=\"0.16\"/>";
-    const double label_y = 10 + kLaneHeight * static_cast<double>(labels.lane[i] + 1) - 4;
-    svg += "<line x1=\"" + Px(from) + "\" y1=\"" + Px(label_y - 10) + "\" x2=\"" + Px(from) +
-           "\" y2=\"" + Px(top + kHeight) + "\" stroke=\"" + span_colour(span.kind) +
-           "\" stroke-width=\"1\"/><text class=\"span\" x=\"" + Px(from + 3) + "\" y=\"" +
-           Px(label_y) + "\" fill=\"" + span_colour(span.kind) + "\">" +
-           EscapeXml(Shorten(span.label, 24)) + "</text></g>\n";
-  }
+  svg += bands.Svg(kHeight);
   svg += Axes(x, y, x_step, y_step, "time [s]", "position error [m]");
   for (const Line& line : lines) svg += PathElement(line, x, y, "clip-err");
-  for (const std::string& kind : kinds) legend.push_back({kind, span_colour(kind), "", true});
-  if (std::any_of(spans.begin(), spans.end(),
-                  [](const TimelineSpan& s) { return s.kind == "zone"; })) {
-    legend.push_back({"zone", kZoneColour, "", true});
-  }
+  bands.AddLegend(legend);
   svg += Legend(legend, kLeft + kWidth + 16, top + 12);
   svg += "</svg>\n";
   if (clipped) {
     svg += "<p class=\"note\">Errors above " + FormatDouble("%.3g", e_cap) +
            " m (twice the route's extent) are cut off at the top.</p>\n";
   }
+  return svg;
+}
+
+// The adaptive state direction of one estimator over time: the six
+// confidences γ from its per-update diagnostics (primary seed), with the
+// degradations and zone visits shaded. Empty when it reports none.
+std::string ConfidencePlot(const RunReport& report, const EstimatorResult& estimator, std::size_t index) {
+  if (estimator.seeds.empty()) return "";
+  const DiagnosticsTable& d = estimator.seeds.front().diagnostics;
+  const int first = d.Column("gamma_x");
+  if (first < 0 || d.rows.empty()) return "";
+  const GroundTruthTrajectory* truth = PrimaryTruth(report);
+  double t_min = ToSeconds(d.t.front()), t_max = ToSeconds(d.t.back());
+  if (truth != nullptr) {
+    t_min = std::min(t_min, ToSeconds(truth->front().t));
+    t_max = std::max(t_max, ToSeconds(truth->back().t));
+  }
+  if (!(t_max > t_min)) t_max = t_min + 1.0;
+  static constexpr std::array<const char*, 6> kAxisColours = {"#4c78a8", "#f58518", "#54a24b",
+                                                              "#e45756", "#b279a2", "#9d755d"};
+  static constexpr std::array<const char*, 6> kAxisLabels = {"x", "y", "z", "roll", "pitch", "yaw"};
+  std::vector<Line> lines;
+  std::vector<LegendEntry> legend;
+  for (int a = 0; a < 6; ++a) {
+    Line line{kAxisLabels[static_cast<std::size_t>(a)], kAxisColours[static_cast<std::size_t>(a)],
+              a < 3 ? "" : "5,3", 1.5, {}};
+    for (std::size_t r = 0; r < d.rows.size(); ++r) {
+      line.points.push_back({ToSeconds(d.t[r]), d.rows[r][static_cast<std::size_t>(first + a)]});
+    }
+    line.points = Thin(line.points, kMaxPlotPoints);
+    legend.push_back({std::string("γ ") + kAxisLabels[static_cast<std::size_t>(a)], line.colour, line.dash, false});
+    lines.push_back(std::move(line));
+  }
+  constexpr double kLeft = 64, kWidth = 640, kHeight = 200, kLegendWidth = 230;
+  const Scale x{t_min, t_max, kLeft, kLeft + kWidth};
+  const TimelineBands bands(report, t_min, t_max, x);
+  const double top = bands.top();
+  const Scale y{0.0, 1.05, top + kHeight, top};
+  const std::string clip = "clip-gamma-" + std::to_string(index);
+  std::string svg = "<svg class=\"plot\" viewBox=\"0 0 " + Px(kLeft + kWidth + kLegendWidth) + " " +
+                    Px(top + kHeight + 44) + "\" width=\"" + Px(kLeft + kWidth + kLegendWidth) +
+                    "\" height=\"" + Px(top + kHeight + 44) + "\" role=\"img\">\n";
+  svg += "<title>Direction confidence of " + EscapeXml(estimator.name) + " over time</title>\n";
+  svg += ClipPath(clip, x, y);
+  svg += bands.Svg(kHeight);
+  svg += Axes(x, y, NiceStep((t_max - t_min) / 10), 0.2, "time [s]", "confidence γ");
+  for (const Line& line : lines) svg += PathElement(line, x, y, clip);
+  bands.AddLegend(legend);
+  svg += Legend(legend, kLeft + kWidth + 16, top + 12);
+  svg += "</svg>\n";
   return svg;
 }
 
@@ -706,6 +786,17 @@ std::string HtmlReportText(const RunReport& report) {
       "<p class=\"note\">Distance between estimated and true position at the true pose "
       "nearest in time, without alignment; shaded: degradations and zone visits.</p>\n";
   html += ErrorPlot(report);
+  for (std::size_t i = 0; i < report.estimators.size(); ++i) {
+    const std::string plot = ConfidencePlot(report, report.estimators[i], i);
+    if (plot.empty()) continue;
+    html += "<h2>Direction confidence of " + EscapeXml(report.estimators[i].name) + " (seed " + primary_seed +
+            ")</h2>\n";
+    html +=
+        "<p class=\"note\">The six confidences γ of the adaptive state direction per LiDAR scan "
+        "(translations solid, rotations dashed); an axis below the estimator's threshold is flagged "
+        "weak. Shaded: degradations and zone visits.</p>\n";
+    html += plot;
+  }
   if (!report.frames.empty()) {
     html += "<h2>Camera frames (seed " + primary_seed + ")</h2>\n";
     html += "<p class=\"note\">The first frame at or after the start and the end of each degradation.</p>\n";

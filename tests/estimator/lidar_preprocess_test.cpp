@@ -31,8 +31,10 @@ TEST(ObscurantFilterTest, SeparatesMediumReturnsFromHardTargetsByIntensityTimesR
   EXPECT_TRUE(IsObscurantReturn(At(1.12, 0, 0, 10.3), params));
   // Thin fog peaks farther out and weaker: i = 2 at 4 m (i R² = 32).
   EXPECT_TRUE(IsObscurantReturn(At(0, 4, 0, 2.0), params));
-  // A dark wall at grazing incidence, ρ cos θ = 0.02, at 3 m: i R² = 500.
-  EXPECT_FALSE(IsObscurantReturn(At(3, 0, 0, kK * 0.02 / 9.0), params));
+  // Thin smoke during a ramp: a stronger soft return, i R² = 350.
+  EXPECT_TRUE(IsObscurantReturn(At(1.5, 0, 0, 350.0 / 2.25), params));
+  // A dark wall at grazing incidence, ρ cos θ = 0.03, at 3 m: i R² = 750.
+  EXPECT_FALSE(IsObscurantReturn(At(3, 0, 0, kK * 0.03 / 9.0), params));
   // A saturated near return (a bright target 0.6 m away) is never smoke.
   EXPECT_FALSE(IsObscurantReturn(At(0.6, 0, 0, 255.0), params));
   // Beyond the near range nothing is classed as an obscurant.
@@ -40,7 +42,7 @@ TEST(ObscurantFilterTest, SeparatesMediumReturnsFromHardTargetsByIntensityTimesR
 }
 
 TEST(PreprocessTest, DropsOutOfRangeAndObscurantReturnsKeepingTheOrder) {
-  std::vector<LidarPoint> points = {At(0.3, 0, 0),       At(2, 0, 0),         At(1.1, 0, 0, 10.0),
+  std::vector<LidarPoint> points = {At(0.3, 0, 0),       At(2, 0, 0, 200.0),  At(1.1, 0, 0, 10.0),
                                     At(150, 0, 0),       At(0, 5, 0),         At(NAN, 0, 0)};
   const ObscurantFilterParams params;
   const PreprocessStats stats = PreprocessScan(points, 0.5, 120.0, &params);

@@ -19,7 +19,9 @@
 #include "gauntlet/core/error.h"
 #include "gauntlet/harness/runner.h"
 #include "gauntlet/harness/scenario_loader.h"
+#include "gauntlet/estimator/lidar_preprocess.h"
 #include "gauntlet/reports/diagnostics_csv.h"
+#include "gauntlet/reports/pcd.h"
 
 namespace gauntlet::harness {
 namespace {
@@ -152,6 +154,62 @@ TEST_F(LidarInertialRunTest, ReplayGivesTheLiveEstimateAndDiagnostics) {
   for (const char* f : {"estimate.so.tum", "estimate.lio.tum", "diagnostics.so.csv"}) {
     EXPECT_EQ(ReadFile(out_ / f), ReadFile(out_ / "replay" / f)) << f;
   }
+}
+
+// The obscurant filter scored with the ground-truth labels of every return
+// (issue figures: it removes ≥ 90 % of medium returns and ≤ 5 % of hard
+// ones). Smoke of α = 2/m ramps in over 2 s and out over 2 s around the
+// handheld OS1-64 in the calibration room, so the scans hold clear air,
+// thin and dense smoke; the smoke at full density is that of
+// scenarios/complete/smoke_room_lidar.yaml.
+TEST(ObscurantFilterScoreTest, RemovesMediumReturnsAndKeepsHardOnes) {
+  const std::string yaml = R"(
+gauntlet: 1
+name: obscurant_score
+seed: 5
+duration_s: 9
+world: calibration_box
+platform: handheld
+route: center_hold
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: os1_64, rate_hz: 10}
+estimators:
+  - {name: dr, type: imu_dead_reckoning}
+degradations:
+  - {type: smoke, name: smoke, from_s: 1, to_s: 8, center_m: [0, 0, 1.5], size_m: [10, 6, 3],
+     alpha_per_m: 2.0, ramp_in_s: 2, ramp_out_s: 2}
+)";
+  const fs::path out = fs::temp_directory_path() / ("gauntlet_obscurant_test." + std::to_string(getpid()));
+  fs::remove_all(out);
+  RunOptions options;
+  options.out_dir = out.string();
+  options.record = true;
+  RunScenario(ParseScenario(yaml, "obscurant.yaml", TheCatalog()), TheCatalog(), options);
+  const estimator::ObscurantFilterParams params;  // the estimator's defaults
+  std::int64_t hard = 0, hard_removed = 0, medium = 0, medium_removed = 0;
+  for (const auto& entry : fs::directory_iterator(out / "sensors" / "lidar0")) {
+    const reports::PcdScan pcd = reports::ReadPcd(entry.path());
+    for (std::size_t i = 0; i < pcd.labels.size(); ++i) {
+      const bool removed = estimator::IsObscurantReturn(pcd.scan.points[i], params);
+      if (pcd.labels[i] == 0) {
+        ++hard;
+        hard_removed += removed;
+      } else if (pcd.labels[i] == 1) {
+        ++medium;
+        medium_removed += removed;
+      }
+    }
+  }
+  fs::remove_all(out);
+  ASSERT_GT(medium, 100000);  // the smoke really returned
+  ASSERT_GT(hard, 100000);    // and so did the walls
+  const double medium_fraction = static_cast<double>(medium_removed) / static_cast<double>(medium);
+  const double hard_fraction = static_cast<double>(hard_removed) / static_cast<double>(hard);
+  RecordProperty("medium_removed", std::to_string(medium_fraction));
+  RecordProperty("hard_removed", std::to_string(hard_fraction));
+  EXPECT_GE(medium_fraction, 0.9);
+  EXPECT_LE(hard_fraction, 0.05);
 }
 
 TEST(LidarInertialScenarioTest, NeedsALidarAndNamesOnlyOneThatExists) {

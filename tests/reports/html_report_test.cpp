@@ -71,15 +71,26 @@ TEST(HtmlReportTest, ShowsVerdictTablesPlotsAndConfig) {
   EXPECT_THAT(html, HasSubstr("&quot;rate_hz&quot;: 200"));
 }
 
+TEST(HtmlReportTest, PlotsTheDirectionConfidenceOfEstimatorsThatReportIt) {
+  const std::string html = HtmlReportText(SampleReport(5.0));
+  EXPECT_THAT(html, HasSubstr("<h2>Direction confidence of so (seed 7)</h2>"));
+  EXPECT_THAT(html, HasSubstr("<title>Direction confidence of so over time</title>"));
+  EXPECT_THAT(html, HasSubstr("γ x"));
+  EXPECT_THAT(html, HasSubstr("γ yaw"));
+  // dr has no diagnostics: no plot.
+  EXPECT_THAT(html, Not(HasSubstr("Direction confidence of dr")));
+}
+
 TEST(HtmlReportTest, LongTrajectoriesAreThinned) {
   // Seed 7 runs 60 s at 200 Hz: 12001 poses per line.
   RunReport report = SampleReport(1.0);
   report.truth[0] = testing_support::CircleTruth(60.0);
   report.estimators[0].seeds[0].estimate = testing_support::DriftingEstimate(report.truth[0], 0.01);
   report.estimators[1].seeds[0].estimate = testing_support::DriftingEstimate(report.truth[0], 0.2);
+  report.estimators[0].seeds[0].diagnostics = testing_support::SampleDiagnostics(600.0);  // 6000 scans
   const std::string html = HtmlReportText(report);
   const std::vector<std::size_t> counts = PathPointCounts(html);
-  ASSERT_EQ(counts.size(), 5u);  // truth + 2 estimates, 2 error lines
+  ASSERT_EQ(counts.size(), 11u);  // truth + 2 estimates, 2 error lines, 6 confidences
   for (const std::size_t n : counts) {
     EXPECT_LE(n, kMaxPlotPoints);
     EXPECT_GE(n, kMaxPlotPoints / 2);

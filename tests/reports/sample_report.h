@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "gauntlet/core/frames.h"
+#include "gauntlet/core/time.h"
 #include "gauntlet/reports/run_report.h"
 
 namespace gauntlet::reports::testing_support {
@@ -67,7 +68,20 @@ inline Trajectory DriftingEstimate(const GroundTruthTrajectory& truth, double dr
   return estimate;
 }
 
-// Seeds 7, 8, 9; estimators "so" (super_odometry) and "dr" (imu_dead_reckoning).
+// Per-scan diagnostics of a LiDAR estimator at 10 Hz over `seconds`: γ_x
+// falls from 1 to 0 halfway (a corridor), the other axes stay at 1.
+inline DiagnosticsTable SampleDiagnostics(double seconds) {
+  DiagnosticsTable d;
+  d.columns = {"gamma_x", "gamma_y", "gamma_z", "gamma_roll", "gamma_pitch", "gamma_yaw", "weak_x"};
+  for (int k = 1; k <= static_cast<int>(seconds * 10.0); ++k) {
+    const bool corridor = k > static_cast<int>(seconds * 5.0);
+    d.Add(FromSeconds(0.1 * k), {corridor ? 0.0 : 1.0, 1, 1, 1, 1, 1, corridor ? 1.0 : 0.0});
+  }
+  return d;
+}
+
+// Seeds 7, 8, 9; estimators "so" (super_odometry, with per-scan
+// diagnostics) and "dr" (imu_dead_reckoning, without).
 // ate_rmse_m of "so" is 0.3, 0.1, 0.2 over the seeds (median 0.2, p90 0.28,
 // max 0.3); nees of "so" is NaN for seed 8.
 inline RunReport SampleReport(double seconds = 10.0) {
@@ -90,7 +104,7 @@ inline RunReport SampleReport(double seconds = 10.0) {
     so.seeds.push_back(
         {report.seeds[i],
          {{"ate_rmse_m", so_ate[i]}, {"endpoint_drift_pct", 0.5}, {"nees", so_nees[i]}},
-         DriftingEstimate(report.truth[i], 0.01), {}, {}});
+         DriftingEstimate(report.truth[i], 0.01), SampleDiagnostics(seconds), {}});
     dr.seeds.push_back(
         {report.seeds[i],
          {{"ate_rmse_m", 2.0 + static_cast<double>(i)}, {"endpoint_drift_pct", 10.0}},

@@ -62,35 +62,46 @@ ScanLineShape ComputeScanLineShape(std::span<const LidarPoint> points, int half_
   out.curvature.assign(points.size(), std::numeric_limits<float>::quiet_NaN());
   out.offset_m.assign(points.size(), std::numeric_limits<float>::quiet_NaN());
   if (half_window <= 0) return out;
-  // Indices of each ring's points in firing order.
+  // Each ring's points in firing order (a counting sort by ring).
   std::uint16_t max_ring = 0;
   for (const LidarPoint& p : points) max_ring = std::max(max_ring, p.ring);
-  std::vector<std::vector<std::uint32_t>> rings(static_cast<std::size_t>(max_ring) + 1);
-  for (std::size_t i = 0; i < points.size(); ++i) rings[points[i].ring].push_back(static_cast<std::uint32_t>(i));
-  const auto vec = [&](std::uint32_t i) {
-    return Eigen::Vector3d(points[i].x, points[i].y, points[i].z);
-  };
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(max_ring) + 2, 0);
+  for (const LidarPoint& p : points) ++start[p.ring + 1u];
+  for (std::size_t r = 1; r < start.size(); ++r) start[r] += start[r - 1];
+  std::vector<std::uint32_t> order(points.size());
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < points.size(); ++i) order[fill[points[i].ring]++] = static_cast<std::uint32_t>(i);
+  }
   const auto w = static_cast<std::size_t>(half_window);
-  for (const auto& ring : rings) {
-    if (ring.size() < 2 * w + 1) continue;
-    for (std::size_t k = w; k + w < ring.size(); ++k) {
-      const Eigen::Vector3d p = vec(ring[k]);
-      const double range = p.norm();
-      const double gap = max_gap_fraction * range + 0.2;
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> p;    // one ring's points
+  std::vector<Eigen::Vector3d> sum;  // prefix sums of p
+  std::vector<int> jumps;            // prefix counts of steps longer than their gap
+  for (std::size_t r = 0; r + 1 < start.size(); ++r) {
+    const std::size_t n = start[r + 1] - start[r];
+    if (n < 2 * w + 1) continue;
+    const std::uint32_t* idx = order.data() + start[r];
+    p.resize(n);
+    for (std::size_t k = 0; k < n; ++k) p[k] = {points[idx[k]].x, points[idx[k]].y, points[idx[k]].z};
+    sum.assign(n + 1, Eigen::Vector3d::Zero());
+    for (std::size_t k = 0; k < n; ++k) sum[k + 1] = sum[k] + p[k];
+    // Step k joins points k and k + 1; it is a jump when longer than the gap
+    // allowed at the nearer end's range.
+    jumps.assign(n, 0);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const double gap = max_gap_fraction * std::min(p[k].norm(), p[k + 1].norm()) + 0.2;
+      jumps[k + 1] = jumps[k] + ((p[k + 1] - p[k]).squaredNorm() > gap * gap ? 1 : 0);
+    }
+    for (std::size_t k = w; k + w < n; ++k) {
+      // Steps k − w … k + w − 1 lie inside the window.
+      if (jumps[k + w] - jumps[k - w] > 0) continue;
+      const Eigen::Vector3d d = (sum[k + w + 1] - sum[k - w]) - static_cast<double>(2 * w + 1) * p[k];
       double spread = 0.0;
-      bool jump = false;
-      for (std::size_t j = k - w; j <= k + w && !jump; ++j) {
-        if (j < k + w) jump = (vec(ring[j + 1]) - vec(ring[j])).norm() > gap;
-        if (j == k) continue;
-        const Eigen::Vector3d d = vec(ring[j]) - p;
-        sum += d;
-        spread += d.norm();
-      }
-      if (!jump && spread > 0.0) {
-        out.curvature[ring[k]] = static_cast<float>(sum.norm() / spread);
-        out.offset_m[ring[k]] = static_cast<float>(sum.norm() / (2.0 * half_window));
-      }
+      for (std::size_t j = k - w; j <= k + w; ++j) spread += (p[j] - p[k]).norm();
+      if (!(spread > 0.0)) continue;
+      const double norm = d.norm();
+      out.curvature[idx[k]] = static_cast<float>(norm / spread);
+      out.offset_m[idx[k]] = static_cast<float>(norm / (2.0 * half_window));
     }
   }
   return out;

@@ -77,7 +77,14 @@ struct LioParams {
   // A correspondence farther than this from its map feature is dropped, m.
   double max_correspondence_m = 1.0;
   VoxelMapParams map;
-  ScanRegistrationParams registration;
+  // The solve; re-association stops once a solve moves the pose by less than
+  // 0.1 mm and 0.1 mrad (the inertial prediction is within millimetres, so
+  // two associations usually suffice).
+  ScanRegistrationParams registration = [] {
+    ScanRegistrationParams r;
+    r.outer_step_tolerance = 1e-4;
+    return r;
+  }();
   // Seconds of IMU data at the start used to initialise the gyro and
   // accelerometer biases when the robot starts at rest; 0 disables it.
   double static_init_s = 0.5;

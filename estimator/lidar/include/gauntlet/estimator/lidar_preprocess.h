@@ -34,9 +34,11 @@ struct ObscurantFilterParams {
   double max_range_m = 6.0;
   // Threshold on i R² (intensity units · m²) below which a return is an
   // obscurant. With the presets' K = 25000, a hard target with ρ cos θ ≥
-  // 0.02 has i R² ≥ 500, and the medium returns of DESIGN §3's smoke read
-  // about 10 · 1.1² ≈ 12. ≥ 0.
-  double max_intensity_range2 = 150.0;
+  // 0.02 has i R² ≥ 500. The medium returns of DESIGN §3's smoke read about
+  // 10 · 1.1² ≈ 12 at full density and up to 350 in the thin smoke of a
+  // ramp (measured in tests/harness/lidar_inertial_test.cpp, where the
+  // weakest wall return reads 858). ≥ 0.
+  double max_intensity_range2 = 500.0;
   // Saturated returns (intensity at or above this) come from something bright
   // and near, never from a medium. (0, 255].
   double saturation_intensity = 255.0;
