@@ -197,6 +197,13 @@ LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& 
   noise_.Validate();
   diagnostics_.columns = DiagnosticColumns();
   timing_.columns = TimingColumns();
+  // The maps live in the start frame: the start position, z up, x along the
+  // start heading. Their voxel grid then follows the robot, not the world's
+  // axes, so what the estimator sees does not depend on where the world is
+  // placed (a grid at 45° to a corridor cuts its walls differently).
+  const double yaw0 = RollPitchYaw(context_.X_WB0.linear()).z();
+  X_WO_ = MakePose(RotZ(yaw0), context_.X_WB0.translation());
+  X_OW_ = X_WO_.inverse();
 }
 
 Pose LidarInertialOdometry::BodyPose(const NavState& state) const {
@@ -322,23 +329,26 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
                                                  std::vector<PlaneCorrespondence>* planes) const {
   Correspondences out;
   out.planes.reserve(scan_S_.size());
-  const Pose X_WS = X_WB * lidar_.X_BS;
+  // Queries in the maps' frame O; correspondences back in W for the solve.
+  const Pose X_OS = X_OW_ * X_WB * lidar_.X_BS;
+  const Eigen::Matrix3d R_WO = X_WO_.linear();
   const Eigen::Matrix3d R_BS = lidar_.X_BS.linear();
   const Eigen::Matrix3d R_BW = X_WB.linear().transpose();
   const bool afs = params_.adaptive_feature_selection;
   const double gate = params_.max_correspondence_m;
-  const auto add_plane = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_W,
-                             const Eigen::Vector3d& n_W, const FeatureWeights& shape) {
-    out.planes.push_back({p_S, q_W, n_W, afs ? 2.0 * shape.w_plane : 1.0});
+  const auto add_plane = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_O,
+                             const Eigen::Vector3d& n_O, const FeatureWeights& shape) {
+    const Eigen::Vector3d n_W = R_WO * n_O;
+    out.planes.push_back({p_S, X_WO_ * q_O, n_W, afs ? 2.0 * shape.w_plane : 1.0});
     if (planes != nullptr) planes->push_back({R_BS * p_S, R_BW * n_W, shape.planarity});
   };
   // A point against the PCA shape of its nearest map neighbours: the
   // dominant shape, each weight over its largest value. `lines` is false
   // for surface points: a line-like neighbourhood of a surface point is a
   // ring's arc, not structure, and is not matched.
-  const auto match_neighbours = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_W,
+  const auto match_neighbours = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_O,
                                     const VoxelMap& map, bool lines) {
-    const std::vector<Eigen::Vector3d> nn = map.KNearest(q_W, kNeighbours, radius_m);
+    const std::vector<Eigen::Vector3d> nn = map.KNearest(q_O, kNeighbours, radius_m);
     if (nn.size() < 3) return;
     const FeatureWeights shape = PcaWeights(nn);
     if (!shape.ok()) return;
@@ -346,25 +356,27 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
     if (line > plane && line > point) {
       if (!lines) return;
       const Eigen::Vector3d d = shape.line_direction;
-      const Eigen::Vector3d e = q_W - shape.centroid;
-      if ((e - d * d.dot(e)).norm() <= gate) out.lines.push_back({p_S, shape.centroid, d, afs ? line : 1.0});
+      const Eigen::Vector3d e = q_O - shape.centroid;
+      if ((e - d * d.dot(e)).norm() <= gate) {
+        out.lines.push_back({p_S, X_WO_ * shape.centroid, R_WO * d, afs ? line : 1.0});
+      }
     } else if (plane >= point) {
-      if (std::abs(shape.normal.dot(q_W - shape.centroid)) <= gate) add_plane(p_S, shape.centroid, shape.normal, shape);
-    } else if ((q_W - nn.front()).norm() <= gate) {
-      out.points.push_back({p_S, nn.front(), afs ? point : 1.0});
+      if (std::abs(shape.normal.dot(q_O - shape.centroid)) <= gate) add_plane(p_S, shape.centroid, shape.normal, shape);
+    } else if ((q_O - nn.front()).norm() <= gate) {
+      out.points.push_back({p_S, X_WO_ * nn.front(), afs ? point : 1.0});
     }
   };
   // Surface points: the voxel plane, else their neighbours in the surface map.
   for (const Eigen::Vector3d& p_S : scan_S_) {
-    const Eigen::Vector3d q_W = X_WS * p_S;
-    if (const auto m = map_.NearestPlane(q_W); m && std::abs(m->signed_distance_m) <= gate) {
+    const Eigen::Vector3d q_O = X_OS * p_S;
+    if (const auto m = map_.NearestPlane(q_O); m && std::abs(m->signed_distance_m) <= gate) {
       add_plane(p_S, m->centroid_W, m->normal_W, m->shape);
       continue;
     }
-    match_neighbours(p_S, q_W, map_, false);
+    match_neighbours(p_S, q_O, map_, false);
   }
   // Edge points: their neighbours in the edge map.
-  for (const Eigen::Vector3d& p_S : edges_S_) match_neighbours(p_S, X_WS * p_S, edge_map_, true);
+  for (const Eigen::Vector3d& p_S : edges_S_) match_neighbours(p_S, X_OS * p_S, edge_map_, true);
   return out;
 }
 
@@ -504,14 +516,14 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   if (!initialised_ || map_.num_voxels() == 0 || row[static_cast<std::size_t>(diagnostics_.Column("registration"))] == 0.0) {
     // 7. The map: the scan at its registered pose (or, before the first
     // registration, at the prediction).
-    const Pose X_WS = X_WB * lidar_.X_BS;
-    std::vector<Eigen::Vector3d> p_W;
-    p_W.reserve(scan_S_.size());
-    for (const Eigen::Vector3d& p : scan_S_) p_W.push_back(X_WS * p);
-    map_.Update(p_W, X_WS.translation(), t_ref);
-    p_W.clear();
-    for (const Eigen::Vector3d& p : edges_S_) p_W.push_back(X_WS * p);
-    edge_map_.Update(p_W, X_WS.translation(), t_ref);
+    const Pose X_OS = X_OW_ * X_WB * lidar_.X_BS;
+    std::vector<Eigen::Vector3d> p_O;
+    p_O.reserve(scan_S_.size());
+    for (const Eigen::Vector3d& p : scan_S_) p_O.push_back(X_OS * p);
+    map_.Update(p_O, X_OS.translation(), t_ref);
+    p_O.clear();
+    for (const Eigen::Vector3d& p : edges_S_) p_O.push_back(X_OS * p);
+    edge_map_.Update(p_O, X_OS.translation(), t_ref);
   }
   set("map_voxels", static_cast<double>(map_.num_voxels()));
   set("edge_map_voxels", static_cast<double>(edge_map_.num_voxels()));

@@ -36,6 +36,7 @@
 #include "gauntlet/reports/png.h"
 #include "gauntlet/reports/report_json.h"
 #include "gauntlet/reports/text_file.h"
+#include "gauntlet/eval/diagnostics_metrics.h"
 #include "gauntlet/reports/diagnostics_csv.h"
 #include "gauntlet/reports/tum.h"
 #include "gauntlet/sensors/imu_model.h"
@@ -641,6 +642,7 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
   report.description = scenario.description;
   report.config = ScenarioToJson(scenario);
   report.metric_definitions = eval::MetricDefinitions();
+  for (const auto& [name, text] : eval::DiagnosticsMetricDefinitions()) report.metric_definitions[name] = text;
   report.timing.wall_s = wall_s;
   for (const auto& run : runs) {
     report.seeds.push_back(run.seed);
@@ -665,6 +667,11 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
       reports::EstimatorSeedResult seed_result;
       seed_result.seed = run.seed;
       seed_result.metrics = eval::ComputeMetrics(run.truth, run.estimates[e], {}, metric_options);
+      if (!run.diagnostics[e].columns.empty()) {
+        for (const auto& [name, value] : eval::DiagnosticsMetrics(run.diagnostics[e], {})) {
+          seed_result.metrics[name] = value;
+        }
+      }
       seed_result.estimate = std::move(run.estimates[e]);
       seed_result.diagnostics = std::move(run.diagnostics[e]);
       seed_result.timing = std::move(run.timing[e]);
@@ -693,6 +700,7 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
   if (!imu_asked && scenario.sensors.lidars.empty() && scenario.sensors.cameras.empty()) sensor_metrics.clear();
 
   // Assertions: each estimator it names (all when none), metric over its window.
+  const std::vector<std::string> diagnostic_names = eval::DiagnosticsMetricNames();
   for (const auto& a : scenario.expect) {
     if (IsSensorMetric(a.metric)) {
       std::vector<double> values;
@@ -714,11 +722,18 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
         if (est.name != name) continue;
         for (std::size_t s = 0; s < runs.size(); ++s) {
           if (a.window.kind == eval::Window::Kind::kWhole) {
-            values.push_back(est.seeds[s].metrics.at(a.metric));
+            // Diagnostics metrics of an estimator without diagnostics: NaN.
+            const auto found = est.seeds[s].metrics.find(a.metric);
+            values.push_back(found == est.seeds[s].metrics.end() ? std::numeric_limits<double>::quiet_NaN()
+                                                                 : found->second);
           } else {
             const auto window = WindowIntervals(a.window, scenario, world, runs[s].truth);
-            values.push_back(
-                eval::ComputeMetrics(runs[s].truth, est.seeds[s].estimate, window, metric_options).at(a.metric));
+            const bool diagnostic =
+                std::find(diagnostic_names.begin(), diagnostic_names.end(), a.metric) != diagnostic_names.end();
+            values.push_back(diagnostic ? eval::DiagnosticsMetrics(est.seeds[s].diagnostics, window).at(a.metric)
+                                        : eval::ComputeMetrics(runs[s].truth, est.seeds[s].estimate, window,
+                                                               metric_options)
+                                              .at(a.metric));
           }
         }
       }
@@ -879,6 +894,7 @@ Catalog BuildCatalog() {
   catalog.estimator_types = estimator::EstimatorTypes();
   catalog.degradation_types = DegradationTypes();
   catalog.metrics = eval::MetricNames();
+  for (const auto& m : eval::DiagnosticsMetricNames()) catalog.metrics.push_back(m);
   for (const auto& m : SensorMetricNames()) catalog.metrics.push_back(m);
   return catalog;
 }
@@ -1005,6 +1021,16 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
   return Evaluate(scenario, runs, options, wall_s);
 }
 
+estimator::EstimatorContext ReadEstimatorContext(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  try {
+    return ContextFromJson(json::parse(in));
+  } catch (const json::exception& e) {
+    throw InputError(path.string() + ": " + e.what());
+  }
+}
+
 reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
                              const std::vector<std::string>& estimator_types,
                              const RunOptions& options) {
@@ -1074,12 +1100,7 @@ reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
     SeedRun run;
     run.seed = seeds[i];
     run.imu = reports::ReadImuCsv(imu_path);
-    std::ifstream context_in(context_path);
-    try {
-      run.context = ContextFromJson(json::parse(context_in));
-    } catch (const json::exception& e) {
-      throw InputError(context_path.string() + ": " + e.what());
-    }
+    run.context = ReadEstimatorContext(context_path);
     // Ground truth: poses from groundtruth.tum (metrics need no velocities).
     for (const auto& pose : reports::ReadTum(seed_dir / "groundtruth.tum")) {
       GroundTruthState truth;

@@ -24,6 +24,7 @@
 #   bench_camera          camera frames per second: mono and stereo 640 x 480, still, blurred, in fog; render; image metrics
 #   bench_scan_registration  RegisterScan: 2,000 point-to-plane residuals, 1 or 4 associations, with and without the direction hook
 #   bench_voxel_map       LiDAR front end on a VLP-16-sized sweep: downsampling, voxel-map update, 2000 plane / k-NN queries, deskew
+#   bench_lidar_inertial  super_odometry per scan on 30 s of recorded VLP-16 and OS1-64 scans (median, p99, max)
 
 if(NOT GAUNTLET_BUILD_BENCHMARKS)
   return()
@@ -79,4 +80,7 @@ endif()
 if(TARGET gauntlet_estimator_lidar)
   gauntlet_benchmark(bench_scan_registration SOURCES scan_registration_benchmark.cpp
                      LIBS gauntlet_estimator_lidar)
+endif()
+if(TARGET gauntlet_harness)
+  gauntlet_benchmark(bench_lidar_inertial SOURCES lidar_inertial_benchmark.cpp LIBS gauntlet_harness)
 endif()

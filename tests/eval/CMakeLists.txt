@@ -3,3 +3,4 @@
 gauntlet_test(eval_metrics_test SOURCES metrics_test.cpp LIBS gauntlet_eval)
 gauntlet_test(eval_stats_test SOURCES stats_test.cpp LIBS gauntlet_eval)
 gauntlet_test(eval_assertion_eval_test SOURCES assertion_eval_test.cpp LIBS gauntlet_eval)
+gauntlet_test(eval_diagnostics_metrics_test SOURCES diagnostics_metrics_test.cpp LIBS gauntlet_eval)

@@ -4,10 +4,14 @@
 // adaptations switched off by parameters super_odometry is lio_no_adaptation
 // byte for byte; a replay of the recorded run gives the live estimate and
 // diagnostics; the per-scan diagnostics file has one row per delivered scan;
-// and the scenario loader rejects a LiDAR estimator without a LiDAR.
+// the obscurant filter, scored with the ground-truth labels, removes the
+// smoke and keeps the walls; the corridor's confidences do not depend on
+// where the world is placed; and the scenario loader rejects a LiDAR
+// estimator without a LiDAR.
 #include <unistd.h>
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,9 +21,11 @@
 #include <gtest/gtest.h>
 
 #include "gauntlet/core/error.h"
+#include "gauntlet/core/time.h"
+#include "gauntlet/estimator/lidar_preprocess.h"
+#include "gauntlet/eval/diagnostics_metrics.h"
 #include "gauntlet/harness/runner.h"
 #include "gauntlet/harness/scenario_loader.h"
-#include "gauntlet/estimator/lidar_preprocess.h"
 #include "gauntlet/reports/diagnostics_csv.h"
 #include "gauntlet/reports/pcd.h"
 
@@ -133,13 +139,16 @@ TEST_F(LidarInertialRunTest, DiagnosticsHaveOneRowPerDeliveredScan) {
   // The scans that arrive within the static-initialisation window (0.5 s,
   // closed by the IMU sample at 0.5 s, which comes before the scan ending
   // then) only build the map (-1); every later one is registered (status 0,
-  // ok), and the office flags nothing.
+  // ok). The drive starts in the office's 68 m main corridor, 3 m wide:
+  // across it (y) and vertically (z) nothing may read weak. Along it (x)
+  // and in roll (walls vote mostly for yaw) a few scans do
+  // (docs/lidar-inertial-odometry.md).
   const int reg = d.Column("registration");
   for (std::size_t r = 0; r < 4; ++r) EXPECT_EQ(d.rows[r][static_cast<std::size_t>(reg)], -1.0) << "scan " << r;
   int flagged = 0;
   for (std::size_t r = 4; r < d.rows.size(); ++r) {
     EXPECT_EQ(d.rows[r][static_cast<std::size_t>(reg)], 0.0) << "scan " << r;
-    for (int a = 0; a < 6; ++a) flagged += d.rows[r][static_cast<std::size_t>(d.Column("weak_x") + a)] > 0.0;
+    for (int a = 1; a < 3; ++a) flagged += d.rows[r][static_cast<std::size_t>(d.Column("weak_x") + a)] > 0.0;
   }
   EXPECT_EQ(flagged, 0);
   const DiagnosticsTable timing = reports::ReadDiagnosticsCsv(out_ / "timing.so.csv");
@@ -210,6 +219,60 @@ degradations:
   RecordProperty("hard_removed", std::to_string(hard_fraction));
   EXPECT_GE(medium_fraction, 0.9);
   EXPECT_LE(hard_fraction, 0.05);
+}
+
+// Degeneracy detection does not depend on where the world is (issue
+// check): long_corridor placed at yaw 0°, 45° and 90°, and offset by 1 km,
+// gives the same mean confidences in the corridor (within 0.05) and flags
+// the forward axis, which the robot drives along. Confidences are taken
+// about the sensor in the body frame, so only the simulation's noise
+// differs between placements (each placement moves every ray).
+TEST(DirectionConfidencePlacementTest, CorridorReadsTheSameWhereverTheWorldIsPlaced) {
+  // The corridor placed at yaw ψ (deg) and offset (x, y) m; the route is
+  // given in the world frame, so it is placed with it.
+  const auto confidences = [](double yaw_deg, double x, double y) {
+    const double psi = yaw_deg * std::numbers::pi / 180.0;
+    const std::string yaml = R"(
+gauntlet: 1
+name: placement
+seed: 2
+duration_s: 20
+world: {name: long_corridor, yaw_deg: )" + std::to_string(yaw_deg) + ", offset_m: [" + std::to_string(x) + ", " +
+                             std::to_string(y) + R"(, 0]}
+platform: ugv
+route: {type: line, start: [)" + std::to_string(x + 1.5 * std::cos(psi)) + ", " +
+                             std::to_string(y + 1.5 * std::sin(psi)) + ", 0], heading_deg: " +
+                             std::to_string(yaw_deg) + R"(, length_m: 317, speed_mps: 3}
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}
+)";
+    const reports::RunReport report = RunScenario(ParseScenario(yaml, "placement.yaml", TheCatalog()),
+                                                  TheCatalog(), RunOptions{});
+    // From 8 s on the robot is past the furnished start area (x > 12 m).
+    return eval::DiagnosticsMetrics(report.estimators.front().seeds.front().diagnostics,
+                                    {{FromSeconds(8.0), FromSeconds(20.0)}});
+  };
+  const auto reference = confidences(0.0, 0.0, 0.0);
+  EXPECT_GE(reference.at("weak_fraction_x"), 0.9);
+  EXPECT_LT(reference.at("confidence_x"), 0.05);
+  struct Placement {
+    double yaw_deg, x, y;
+  };
+  for (const Placement& p : {Placement{45, 0, 0}, Placement{90, 0, 0}, Placement{0, 1000, 0},
+                             Placement{45, 700, -700}}) {
+    const auto m = confidences(p.yaw_deg, p.x, p.y);
+    const std::string where = "yaw " + std::to_string(p.yaw_deg) + ", offset " + std::to_string(p.x) + ", " +
+                              std::to_string(p.y);
+    for (const char* axis : {"x", "y", "z", "roll", "pitch", "yaw"}) {
+      const std::string name = std::string("confidence_") + axis;
+      EXPECT_NEAR(m.at(name), reference.at(name), 0.05) << where << ": " << name;
+    }
+    EXPECT_GE(m.at("weak_fraction_x"), 0.9) << where;
+    EXPECT_EQ(m.at("weak_fraction_y"), 0.0) << where;
+  }
 }
 
 TEST(LidarInertialScenarioTest, NeedsALidarAndNamesOnlyOneThatExists) {

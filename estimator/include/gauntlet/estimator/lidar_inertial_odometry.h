@@ -148,8 +148,11 @@ class LidarInertialOdometry final : public Estimator {
   bool initialised_ = false;            // static window done (or skipped)
   std::vector<ImuSample> static_window_;
 
-  VoxelMap map_;       // surface points: planes
-  VoxelMap edge_map_;  // edge points: lines
+  // The maps' frame O: the start position, z up, x along the start heading.
+  Pose X_WO_ = Pose::Identity();
+  Pose X_OW_ = Pose::Identity();
+  VoxelMap map_;       // surface points: planes, in O
+  VoxelMap edge_map_;  // edge points: lines, in O
   // The downsampled scan being registered, sensor frame: surface and edge points.
   std::vector<Eigen::Vector3d> scan_S_;
   std::vector<Eigen::Vector3d> edges_S_;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -55,5 +56,10 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& catalog,
 reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
                              const std::vector<std::string>& estimator_types,
                              const RunOptions& options);
+
+// What a recorded run told its estimators (sensors/context.json written by
+// `run --record`). Throws InputError naming the file when it cannot be read
+// or lacks a field.
+estimator::EstimatorContext ReadEstimatorContext(const std::filesystem::path& path);
 
 }  // namespace gauntlet::harness

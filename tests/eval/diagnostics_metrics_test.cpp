@@ -1,0 +1,65 @@
+// Tests for eval/src/diagnostics_metrics.cpp against hand-computed values on
+// a small table: means over registered updates only, flags, the latency
+// from the window's start, and NaN where nothing is known.
+#include "gauntlet/eval/diagnostics_metrics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace gauntlet::eval {
+namespace {
+
+// Five updates at 1 … 5 s. Update 1 is not registered (-1, NaN γ); updates
+// 3 and 4 flag x. Columns: γ ×6, weak ×6, registration, obscurant_fraction.
+DiagnosticsTable Table() {
+  DiagnosticsTable t;
+  for (const char* p : {"gamma_", "weak_"}) {
+    for (const char* a : {"x", "y", "z", "roll", "pitch", "yaw"}) t.columns.push_back(std::string(p) + a);
+  }
+  t.columns.push_back("registration");
+  t.columns.push_back("obscurant_fraction");
+  const double nan = std::nan("");
+  t.Add(FromSeconds(1.0), {nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, -1, 0.5});
+  t.Add(FromSeconds(2.0), {0.8, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0.0});
+  t.Add(FromSeconds(3.0), {0.05, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0.0});
+  t.Add(FromSeconds(4.0), {0.0, 1, 1, 1, 1, 0.5, 1, 0, 0, 0, 0, 0, 0, 0.1});
+  t.Add(FromSeconds(5.0), {0.6, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0.0});
+  return t;
+}
+
+TEST(DiagnosticsMetricsTest, WholeRunMeansOverRegisteredUpdates) {
+  const auto m = DiagnosticsMetrics(Table(), {});
+  EXPECT_DOUBLE_EQ(m.at("confidence_x"), (0.8 + 0.05 + 0.0 + 0.6) / 4.0);
+  EXPECT_DOUBLE_EQ(m.at("confidence_yaw"), (1 + 1 + 0.5 + 1) / 4.0);
+  EXPECT_DOUBLE_EQ(m.at("weak_fraction_x"), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("weak_fraction_y"), 0.0);
+  EXPECT_DOUBLE_EQ(m.at("weak_fraction"), 0.5);
+  // From the first update (1 s) to the first flag (3 s).
+  EXPECT_DOUBLE_EQ(m.at("flag_latency_x_s"), 2.0);
+  EXPECT_TRUE(std::isnan(m.at("flag_latency_y_s")));
+  // Every update counts for the obscurant fraction: (0.5 + 0.1) / 5.
+  EXPECT_DOUBLE_EQ(m.at("obscurant_fraction"), 0.12);
+}
+
+TEST(DiagnosticsMetricsTest, WindowSelectsUpdatesAndSetsTheLatencyOrigin) {
+  const auto m = DiagnosticsMetrics(Table(), {{FromSeconds(2.5), FromSeconds(4.0)}});
+  EXPECT_DOUBLE_EQ(m.at("confidence_x"), 0.025);
+  EXPECT_DOUBLE_EQ(m.at("weak_fraction_x"), 1.0);
+  EXPECT_DOUBLE_EQ(m.at("flag_latency_x_s"), 0.5);  // 3.0 − 2.5
+  const auto none = DiagnosticsMetrics(Table(), {{FromSeconds(10.0), FromSeconds(11.0)}});
+  EXPECT_TRUE(std::isnan(none.at("confidence_x")));
+  EXPECT_TRUE(std::isnan(none.at("obscurant_fraction")));
+}
+
+TEST(DiagnosticsMetricsTest, TableWithoutConfidencesGivesNaN) {
+  DiagnosticsTable t;
+  t.columns = {"something"};
+  t.Add(0, {1.0});
+  for (const auto& [name, value] : DiagnosticsMetrics(t, {})) EXPECT_TRUE(std::isnan(value)) << name;
+  EXPECT_EQ(DiagnosticsMetrics(t, {}).size(), DiagnosticsMetricNames().size());
+  EXPECT_EQ(DiagnosticsMetricDefinitions().size(), DiagnosticsMetricNames().size());
+}
+
+}  // namespace
+}  // namespace gauntlet::eval
