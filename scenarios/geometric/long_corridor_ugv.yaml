@@ -30,7 +30,7 @@ expect:
   - {metric: flag_latency_x_s, estimator: so, max: 1.0, window: {in_zone: corridor}}
   - {metric: weak_fraction_x, estimator: so, min: 0.8, window: {in_zone: corridor}}
   # Drift over the corridor: super_odometry no worse than the baseline.
-  # (Measured: a seventh of it, 27 % of the distance median over 3 seeds.
+  # (Measured: a fortieth of it, 6.9 % of the distance median over 3 seeds.
   # The estimator is meant to hold 2 % here; that bound is not met yet, see
   # docs/lidar-inertial-odometry.md.)
   - {metric: endpoint_drift_pct, estimator: so, max_ratio_to: lio, max: 1.0, window: {in_zone: corridor}}
