@@ -55,7 +55,9 @@ std::vector<ParamSpec> LioParamSpecs(bool adaptive) {
       {"direction_vote", std::string("soft"), 0, 0,
        "how correspondences vote for axes: soft (each splits its vote by its information per axis), "
        "per_group (largest translation and largest rotation entry) or six_way (one label among all "
-       "six, the paper as written)"},
+       "six, the paper as written)",
+       {std::string(ToString(LabelVote::kSoft)), std::string(ToString(LabelVote::kPerGroup)),
+        std::string(ToString(LabelVote::kSixWay))}},
       {"moment_scale_m", d.observability.moment_scale_m, 0.01, 100.0,
        "length L making a moment p x n commensurable with a normal in Obs_i without adaptive scale, m"},
       {"obscurant_max_range_m", d.obscurants.max_range_m, 0.1, 100.0,

@@ -1203,7 +1203,11 @@ estimator::ParamMap ReadParams(const Value* v, const std::string& path,
       const Range range = HasBounds(*spec) ? Closed(spec->min, spec->max) : Range{};
       params[member.key] = ReadNumber(member.value, param_path, range);
     } else {
-      params[member.key] = ReadString(member.value, param_path);
+      const std::string value = ReadString(member.value, param_path);
+      if (!spec->choices.empty() && !Contains(spec->choices, value)) {
+        Fail(member.value, param_path, "unknown choice; valid: " + Join(spec->choices, false));
+      }
+      params[member.key] = value;
     }
   }
   return params;

@@ -275,7 +275,7 @@ estimators:
   }
 }
 
-TEST(LidarInertialScenarioTest, NeedsALidarAndNamesOnlyOneThatExists) {
+TEST(LidarInertialScenarioTest, NeedsALidarAndNamesOnlyOneThatExistsAndAKnownVote) {
   const std::string base = R"(
 gauntlet: 1
 name: lio_errors
@@ -300,6 +300,16 @@ route: short_loop
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("estimators[0].params.lidar = lidar7"));
     EXPECT_THAT(e.what(), HasSubstr("no such LiDAR; valid: lidar0"));
+  }
+  try {
+    ParseScenario(base + "sensors:\n  lidar: {preset: vlp16}\nestimators:\n"
+                         "  - {name: so, type: super_odometry, params: {direction_vote: majority}}\n",
+                  "c.yaml", TheCatalog());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("c.yaml:11:"));
+    EXPECT_THAT(e.what(), HasSubstr("estimators[0].params.direction_vote = majority"));
+    EXPECT_THAT(e.what(), HasSubstr("unknown choice; valid: soft, per_group, six_way"));
   }
 }
 

@@ -176,15 +176,13 @@ class PlaneCost final : public ceres::SizedCostFunction<1, 7> {
   double scale_;
 };
 
-// r = c (I − d dᵀ)(R_L s + t_L − q).
-class LineCost final : public ceres::SizedCostFunction<3, 7> {
+// r = P (R_L s + t_L − q) with a fixed 3×3 P: c (I − d dᵀ) for a point on
+// a line of direction d (its distance to the line), c I for a point.
+class ProjectedPointCost final : public ceres::SizedCostFunction<3, 7> {
  public:
-  LineCost(const LidarLinearization* lin, const Eigen::Vector3d& s_B, const LineResidual& c,
-           double scale)
-      : lin_(lin), s_B_(s_B), q_W_(c.q_W), scale_(scale) {
-    const Eigen::Vector3d d = c.d_W.normalized();
-    P_ = scale_ * (Eigen::Matrix3d::Identity() - d * d.transpose());
-  }
+  ProjectedPointCost(const LidarLinearization* lin, const Eigen::Vector3d& s_B, const Eigen::Vector3d& q_W,
+                     const Eigen::Matrix3d& P)
+      : lin_(lin), s_B_(s_B), q_W_(q_W), P_(P) {}
 
   bool Evaluate(double const* const* /*parameters*/, double* residuals,
                 double** jacobians) const override {
@@ -201,33 +199,7 @@ class LineCost final : public ceres::SizedCostFunction<3, 7> {
  private:
   const LidarLinearization* lin_;
   Eigen::Vector3d s_B_, q_W_;
-  double scale_;
   Eigen::Matrix3d P_;
-};
-
-// r = c (R_L s + t_L − q).
-class PointCost final : public ceres::SizedCostFunction<3, 7> {
- public:
-  PointCost(const LidarLinearization* lin, const Eigen::Vector3d& s_B, const PointResidual& c,
-            double scale)
-      : lin_(lin), s_B_(s_B), q_W_(c.q_W), scale_(scale) {}
-
-  bool Evaluate(double const* const* /*parameters*/, double* residuals,
-                double** jacobians) const override {
-    const Eigen::Matrix3d& R = lin_->R_L();
-    Eigen::Map<Eigen::Vector3d> r(residuals);
-    r = scale_ * (R * s_B_ + lin_->t_L() - q_W_);
-    if (jacobians != nullptr && jacobians[0] != nullptr) {
-      const Matrix36 J = scale_ * PointJacobian(R, s_B_);
-      WriteAmbient<3>(J, lin_->K(), jacobians[0]);
-    }
-    return true;
-  }
-
- private:
-  const LidarLinearization* lin_;
-  Eigen::Vector3d s_B_, q_W_;
-  double scale_;
 };
 
 // r = L (X ⊟ X_prior), Lᵀ L the (scaled) prior information. Sees the
@@ -298,12 +270,15 @@ LidarBlocks MakeLidarBlocks(const Correspondences& corr, const Pose& X_BS,
   }
   for (const LineResidual& c : corr.lines) {
     if (!(c.weight > 0.0)) continue;
-    out.costs.push_back(std::make_unique<LineCost>(lin, X_BS * c.p_SP_S, c, scale(c.weight)));
+    const Eigen::Vector3d d = c.d_W.normalized();
+    out.costs.push_back(std::make_unique<ProjectedPointCost>(
+        lin, X_BS * c.p_SP_S, c.q_W, scale(c.weight) * (Eigen::Matrix3d::Identity() - d * d.transpose())));
     ++out.num_line;
   }
   for (const PointResidual& c : corr.points) {
     if (!(c.weight > 0.0)) continue;
-    out.costs.push_back(std::make_unique<PointCost>(lin, X_BS * c.p_SP_S, c, scale(c.weight)));
+    out.costs.push_back(std::make_unique<ProjectedPointCost>(lin, X_BS * c.p_SP_S, c.q_W,
+                                                             scale(c.weight) * Eigen::Matrix3d::Identity()));
     ++out.num_point;
   }
   return out;

@@ -92,6 +92,9 @@ struct ParamSpec {
   double min = 0.0;  // bounds for numeric parameters
   double max = 0.0;
   std::string description;
+  // A string parameter's allowed values (empty: any string). The scenario
+  // loader rejects any other value, naming the valid ones.
+  std::vector<std::string> choices = {};
 };
 
 // One registered estimator type.
