@@ -28,17 +28,15 @@
 #include "gauntlet/harness/scenario_loader.h"
 #include "gauntlet/reports/diagnostics_csv.h"
 #include "gauntlet/reports/pcd.h"
+#include "scenario_snippets.h"
 
 namespace gauntlet::harness {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-const Catalog& TheCatalog() {
-  static const Catalog catalog = BuildCatalog();
-  return catalog;
-}
+using test::ErrorOf;
+using test::TheCatalog;
 
 constexpr double kDurationS = 8.0;
 
@@ -276,41 +274,23 @@ estimators:
 }
 
 TEST(LidarInertialScenarioTest, NeedsALidarAndNamesOnlyOneThatExistsAndAKnownVote) {
-  const std::string base = R"(
-gauntlet: 1
-name: lio_errors
-duration_s: 5
-world: office
-platform: ugv
-route: short_loop
-)";
-  try {
-    ParseScenario(base + "estimators:\n  - {name: so, type: super_odometry}\n", "a.yaml", TheCatalog());
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("a.yaml:9:"));
-    EXPECT_THAT(e.what(), HasSubstr("estimators[0].type"));
-    EXPECT_THAT(e.what(), HasSubstr("registers LiDAR scans: the scenario needs sensors.lidar"));
-  }
-  try {
-    ParseScenario(base + "sensors:\n  lidar: {preset: vlp16}\nestimators:\n"
-                         "  - {name: so, type: lio_no_adaptation, params: {lidar: lidar7}}\n",
-                  "b.yaml", TheCatalog());
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("estimators[0].params.lidar = lidar7"));
-    EXPECT_THAT(e.what(), HasSubstr("no such LiDAR; valid: lidar0"));
-  }
-  try {
-    ParseScenario(base + "sensors:\n  lidar: {preset: vlp16}\nestimators:\n"
-                         "  - {name: so, type: super_odometry, params: {direction_vote: majority}}\n",
-                  "c.yaml", TheCatalog());
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("c.yaml:11:"));
-    EXPECT_THAT(e.what(), HasSubstr("estimators[0].params.direction_vote = majority"));
-    EXPECT_THAT(e.what(), HasSubstr("unknown choice; valid: soft, per_group, six_way"));
-  }
+  // A body's first line is line 7 of s.yaml (scenario_snippets.h).
+  const std::string no_lidar = ErrorOf("estimators:\n  - {name: so, type: super_odometry}\n");
+  EXPECT_THAT(no_lidar, HasSubstr("s.yaml:8:"));
+  EXPECT_THAT(no_lidar, HasSubstr("estimators[0].type"));
+  EXPECT_THAT(no_lidar, HasSubstr("registers LiDAR scans: the scenario needs sensors.lidar"));
+
+  const std::string lidar = "sensors:\n  lidar: {preset: vlp16}\nestimators:\n";
+  const std::string unknown =
+      ErrorOf(lidar + "  - {name: so, type: lio_no_adaptation, params: {lidar: lidar7}}\n");
+  EXPECT_THAT(unknown, HasSubstr("estimators[0].params.lidar = lidar7"));
+  EXPECT_THAT(unknown, HasSubstr("no such LiDAR; valid: lidar0"));
+
+  const std::string vote =
+      ErrorOf(lidar + "  - {name: so, type: super_odometry, params: {direction_vote: majority}}\n");
+  EXPECT_THAT(vote, HasSubstr("s.yaml:10:"));
+  EXPECT_THAT(vote, HasSubstr("estimators[0].params.direction_vote = majority"));
+  EXPECT_THAT(vote, HasSubstr("unknown choice; valid: soft, per_group, six_way"));
 }
 
 }  // namespace
