@@ -10,6 +10,8 @@ namespace {
 
 constexpr std::array<std::string_view, 6> kAxes = {"x", "y", "z", "roll", "pitch", "yaw"};
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A reference row pairs with an update within this of it, ns.
+constexpr Timestamp kMatchNs = 1'000'000;
 
 bool Inside(Timestamp t, const std::vector<Interval>& window) {
   if (window.empty()) return true;
@@ -25,6 +27,8 @@ std::vector<std::string> DiagnosticsMetricNames() {
   names.push_back("weak_fraction");
   for (std::string_view a : kAxes) names.push_back("flag_latency_" + std::string(a) + "_s");
   names.push_back("obscurant_fraction");
+  names.push_back("flag_precision");
+  names.push_back("flag_recall");
   return names;
 }
 
@@ -43,11 +47,18 @@ std::map<std::string, std::string> DiagnosticsMetricDefinitions() {
   out["weak_fraction"] = "fraction of registered LiDAR updates that flag any axis weak";
   out["obscurant_fraction"] =
       "mean fraction of in-range LiDAR returns the estimator removed as airborne obscurants, per update";
+  out["flag_precision"] =
+      "of the (LiDAR update, axis) pairs flagged weak, the fraction the scan's noise-free Gelfand matrix at "
+      "the true pose also calls weak";
+  out["flag_recall"] =
+      "of the (LiDAR update, axis) pairs the scan's noise-free Gelfand matrix at the true pose calls weak, the "
+      "fraction flagged";
   return out;
 }
 
 std::map<std::string, double> DiagnosticsMetrics(const DiagnosticsTable& table,
-                                                 const std::vector<Interval>& window) {
+                                                 const std::vector<Interval>& window,
+                                                 const DiagnosticsTable* reference) {
   std::map<std::string, double> out;
   for (const std::string& name : DiagnosticsMetricNames()) out[name] = kNaN;
   const int gamma = table.Column("gamma_x");
@@ -59,6 +70,9 @@ std::map<std::string, double> DiagnosticsMetrics(const DiagnosticsTable& table,
   std::array<Timestamp, 6> first_flag;
   first_flag.fill(-1);
   double any_weak = 0.0, registered = 0.0, obscurant_sum = 0.0, updates = 0.0;
+  // Flags against the reference: both, flagged, reference-weak pairs.
+  const int reference_weak = reference != nullptr ? reference->Column("weak_x") : -1;
+  double both = 0.0, flagged_pairs = 0.0, reference_pairs = 0.0;
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     if (!Inside(table.t[r], window)) continue;
     const std::vector<double>& row = table.rows[r];
@@ -75,7 +89,20 @@ std::map<std::string, double> DiagnosticsMetrics(const DiagnosticsTable& table,
       any = any || flagged;
     }
     any_weak += any ? 1.0 : 0.0;
+    if (reference_weak < 0) continue;
+    const auto match = std::lower_bound(reference->t.begin(), reference->t.end(), table.t[r] - kMatchNs);
+    if (match == reference->t.end() || *match > table.t[r] + kMatchNs) continue;
+    const std::vector<double>& ref = reference->rows[static_cast<std::size_t>(match - reference->t.begin())];
+    for (std::size_t a = 0; a < 6; ++a) {
+      const bool flagged = row[static_cast<std::size_t>(weak) + a] > 0.0;
+      const bool truly = ref[static_cast<std::size_t>(reference_weak) + a] > 0.0;
+      both += flagged && truly ? 1.0 : 0.0;
+      flagged_pairs += flagged ? 1.0 : 0.0;
+      reference_pairs += truly ? 1.0 : 0.0;
+    }
   }
+  if (flagged_pairs > 0.0) out["flag_precision"] = both / flagged_pairs;
+  if (reference_pairs > 0.0) out["flag_recall"] = both / reference_pairs;
   if (updates > 0.0 && obscurant >= 0) out["obscurant_fraction"] = obscurant_sum / updates;
   if (registered == 0.0) return out;
   const Timestamp start = window.empty() ? table.t.front() : window.front().from;

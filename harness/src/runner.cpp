@@ -37,6 +37,7 @@
 #include "gauntlet/reports/report_json.h"
 #include "gauntlet/reports/text_file.h"
 #include "gauntlet/eval/diagnostics_metrics.h"
+#include "gauntlet/harness/alignment_reference.h"
 #include "gauntlet/reports/diagnostics_csv.h"
 #include "gauntlet/reports/tum.h"
 #include "gauntlet/sensors/imu_model.h"
@@ -69,6 +70,9 @@ struct SeedRun {
   std::vector<ImuSample> imu;                  // the measured IMU stream
   estimator::EstimatorContext context;         // what the estimators were told
   std::vector<LidarScanRecord> lidar_scans;    // every LiDAR's scans, in arrival order
+  // Per LiDAR (scenario order): each scan's reference alignment risk, at the
+  // scan's end (ReferenceAlignmentColumns; empty on a replay, which has no truth).
+  std::vector<DiagnosticsTable> references;
   std::vector<CameraFrameRecord> camera_frames;  // every camera's delivered frames
   std::vector<reports::FrameThumbnail> thumbnails;  // the report's frame strip (first seed)
   double wall_s = 0.0;
@@ -237,6 +241,22 @@ class EstimatorBank {
   Observer observer_;
 };
 
+// The reference alignment table of the LiDAR estimator `e` registers (its
+// `lidar` parameter, empty for the first) in `run`, or null (no such
+// parameter, or no truth).
+const DiagnosticsTable* ReferenceOf(const Scenario& scenario, std::size_t e, const SeedRun& run) {
+  const auto it = scenario.estimators[e].params.find("lidar");
+  if (it == scenario.estimators[e].params.end() || !std::holds_alternative<std::string>(it->second)) return nullptr;
+  // An empty name is the scenario's first LiDAR.
+  const std::string& name = std::get<std::string>(it->second);
+  for (std::size_t r = 0; r < scenario.sensors.lidars.size() && r < run.references.size(); ++r) {
+    if ((name.empty() ? r == 0 : scenario.sensors.lidars[r].name == name) && !run.references[r].rows.empty()) {
+      return &run.references[r];
+    }
+  }
+  return nullptr;
+}
+
 // The run options' delivery observer bound to one seed (none when unset).
 EstimatorBank::Observer SeedObserver(const RunOptions& options, std::uint64_t seed) {
   if (!options.on_delivery) return nullptr;
@@ -249,6 +269,7 @@ EstimatorBank::Observer SeedObserver(const RunOptions& options, std::uint64_t se
 // under way, and the bodies whose poses the scan needs.
 struct LidarRig {
   std::unique_ptr<sensors::Lidar> lidar;
+  Eigen::Matrix3d R_BS = Eigen::Matrix3d::Identity();  // the mount's rotation
   std::vector<int> moving_ids;  // simulation body ids, lidar->moving_bodies() order
   std::vector<sensors::LidarMotionSample> motion;
   std::int64_t index = 0;  // next scan
@@ -268,8 +289,9 @@ std::vector<LidarRig> MakeLidars(const Scenario& scenario, const sim::Simulation
   std::vector<LidarRig> rigs;
   for (const sensors::LidarConfig& config : scenario.sensors.lidars) {
     LidarRig rig;
-    rig.lidar = std::make_unique<sensors::Lidar>(config, sim.mjcf(), "base", sim.MountInBody(config.mount),
-                                                 seed, threads);
+    const Pose X_BS = sim.MountInBody(config.mount);
+    rig.lidar = std::make_unique<sensors::Lidar>(config, sim.mjcf(), "base", X_BS, seed, threads);
+    rig.R_BS = X_BS.linear();
     for (const auto& name : rig.lidar->moving_bodies()) rig.moving_ids.push_back(sim.FindBody(name));
     rigs.push_back(std::move(rig));
   }
@@ -281,7 +303,8 @@ std::vector<LidarRig> MakeLidars(const Scenario& scenario, const sim::Simulation
 void StepLidars(std::vector<LidarRig>& rigs, const sim::Simulation& sim, const GroundTruthState& truth,
                 const sensors::Medium& medium, const sensors::LidarOcclusionSchedule& occlusion,
                 const fs::path& staging,
-                std::vector<PendingScan>& pending, std::vector<LidarScanRecord>& records) {
+                std::vector<PendingScan>& pending, std::vector<LidarScanRecord>& records,
+                std::vector<DiagnosticsTable>& references) {
   for (std::size_t r = 0; r < rigs.size(); ++r) {
     LidarRig& rig = rigs[r];
     sensors::LidarMotionSample sample;
@@ -293,6 +316,7 @@ void StepLidars(std::vector<LidarRig>& rigs, const sim::Simulation& sim, const G
     if (truth.t < end) continue;
     sensors::LabeledScan scan = rig.lidar->Scan(rig.index, rig.start, rig.motion, medium, occlusion);
     records.push_back({r, rig.start, scan.stats});
+    references[r].Add(end, ReferenceAlignmentValues(ComputeReferenceAlignment(scan, rig.R_BS)));
     if (!staging.empty()) {
       std::vector<std::uint8_t> labels(scan.labels.size());
       for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<std::uint8_t>(scan.labels[i]);
@@ -379,6 +403,7 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
 
   SeedRun run;
   run.seed = seed;
+  run.references.assign(lidars.size(), DiagnosticsTable{ReferenceAlignmentColumns(), {}, {}});
   run.truth.reserve(static_cast<std::size_t>(steps / imu_every + 1));
   run.imu.reserve(run.truth.capacity());
   // The IMU samples the physics internally at the physics rate and reports
@@ -397,7 +422,8 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
     const sim::SimSample sample = sim.Step();
     // LiDAR sweeps end within the run (a scan ending after it is not cast).
     if (sample.truth.t <= FromSeconds(scenario.duration_s)) {
-      StepLidars(lidars, sim, sample.truth, medium, occlusion, staging, pending, run.lidar_scans);
+      StepLidars(lidars, sim, sample.truth, medium, occlusion, staging, pending, run.lidar_scans,
+                 run.references);
       cameras.Step(sim, sample.truth, medium, pending_frames);
     }
     if (k % imu_every == 0) centre_truth = sample.truth;
@@ -623,7 +649,8 @@ void ClearOutputs(const fs::path& out) {
   for (const auto& entry : fs::directory_iterator(out, ec)) {
     const std::string file = entry.path().filename().string();
     if (file.rfind("estimate.", 0) == 0 && entry.path().extension() == ".tum") fs::remove(entry.path(), ec);
-    if ((file.rfind("diagnostics.", 0) == 0 || file.rfind("timing.", 0) == 0) &&
+    if ((file.rfind("diagnostics.", 0) == 0 || file.rfind("timing.", 0) == 0 ||
+         file.rfind("alignment_reference.", 0) == 0) &&
         entry.path().extension() == ".csv") {
       fs::remove(entry.path(), ec);
     }
@@ -668,7 +695,8 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
       seed_result.seed = run.seed;
       seed_result.metrics = eval::ComputeMetrics(run.truth, run.estimates[e], {}, metric_options);
       if (!run.diagnostics[e].columns.empty()) {
-        for (const auto& [name, value] : eval::DiagnosticsMetrics(run.diagnostics[e], {})) {
+        for (const auto& [name, value] :
+             eval::DiagnosticsMetrics(run.diagnostics[e], {}, ReferenceOf(scenario, e, run))) {
           seed_result.metrics[name] = value;
         }
       }
@@ -718,7 +746,8 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
     }
     const auto values_of = [&](const std::string& name) {
       std::vector<double> values;
-      for (const auto& est : report.estimators) {
+      for (std::size_t e = 0; e < report.estimators.size(); ++e) {
+        const auto& est = report.estimators[e];
         if (est.name != name) continue;
         for (std::size_t s = 0; s < runs.size(); ++s) {
           if (a.window.kind == eval::Window::Kind::kWhole) {
@@ -730,7 +759,9 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
             const auto window = WindowIntervals(a.window, scenario, world, runs[s].truth);
             const bool diagnostic =
                 std::find(diagnostic_names.begin(), diagnostic_names.end(), a.metric) != diagnostic_names.end();
-            values.push_back(diagnostic ? eval::DiagnosticsMetrics(est.seeds[s].diagnostics, window).at(a.metric)
+            values.push_back(diagnostic ? eval::DiagnosticsMetrics(est.seeds[s].diagnostics, window,
+                                                                   ReferenceOf(scenario, e, runs[s]))
+                                              .at(a.metric)
                                         : eval::ComputeMetrics(runs[s].truth, est.seeds[s].estimate, window,
                                                                metric_options)
                                               .at(a.metric));
@@ -785,6 +816,11 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
           reports::WriteDiagnosticsCsv(dir / ("diagnostics." + est.name + ".csv"), est.seeds[s].diagnostics);
           reports::WriteDiagnosticsCsv(dir / ("timing." + est.name + ".csv"), est.seeds[s].timing);
         }
+      }
+      for (std::size_t r = 0; r < runs[s].references.size(); ++r) {
+        if (runs[s].references[r].rows.empty()) continue;
+        reports::WriteDiagnosticsCsv(dir / ("alignment_reference." + scenario.sensors.lidars[r].name + ".csv"),
+                                     runs[s].references[r]);
       }
     }
     if (options.record) {

@@ -52,6 +52,42 @@ TEST(DiagnosticsMetricsTest, WindowSelectsUpdatesAndSetsTheLatencyOrigin) {
   EXPECT_TRUE(std::isnan(none.at("obscurant_fraction")));
 }
 
+// The reference of the five updates (weak_<axis> per scan): x weak at 3 s
+// and 5 s, y at 4 s; stamped 0.5 ms off the updates (within the 1 ms
+// pairing), and a row at 2.1 s pairing with nothing. Registered updates
+// 2-5 flag x at 3 s and 4 s: pairs flagged 2, weak 3, both 1 (x at 3 s).
+DiagnosticsTable Reference() {
+  DiagnosticsTable t;
+  for (const char* a : {"x", "y", "z", "roll", "pitch", "yaw"}) t.columns.push_back(std::string("weak_") + a);
+  const Timestamp half_ms = 500'000;
+  t.Add(FromSeconds(2.0) + half_ms, {0, 0, 0, 0, 0, 0});
+  t.Add(FromSeconds(2.1), {1, 1, 1, 1, 1, 1});
+  t.Add(FromSeconds(3.0) - half_ms, {1, 0, 0, 0, 0, 0});
+  t.Add(FromSeconds(4.0) + half_ms, {0, 1, 0, 0, 0, 0});
+  t.Add(FromSeconds(5.0), {1, 0, 0, 0, 0, 0});
+  return t;
+}
+
+TEST(DiagnosticsMetricsTest, FlagsAgainstTheReference) {
+  const DiagnosticsTable reference = Reference();
+  const auto m = DiagnosticsMetrics(Table(), {}, &reference);
+  EXPECT_DOUBLE_EQ(m.at("flag_precision"), 1.0 / 2.0);
+  EXPECT_DOUBLE_EQ(m.at("flag_recall"), 1.0 / 3.0);
+  // In [2.5, 3.5] s only the update at 3 s: flagged and weak along x.
+  const auto w = DiagnosticsMetrics(Table(), {{FromSeconds(2.5), FromSeconds(3.5)}}, &reference);
+  EXPECT_DOUBLE_EQ(w.at("flag_precision"), 1.0);
+  EXPECT_DOUBLE_EQ(w.at("flag_recall"), 1.0);
+  // At 2 s nothing is flagged or weak: both undefined.
+  const auto none = DiagnosticsMetrics(Table(), {{FromSeconds(1.5), FromSeconds(2.5)}}, &reference);
+  EXPECT_TRUE(std::isnan(none.at("flag_precision")));
+  EXPECT_TRUE(std::isnan(none.at("flag_recall")));
+  // Without a reference, or with rows farther than 1 ms from every update.
+  EXPECT_TRUE(std::isnan(DiagnosticsMetrics(Table(), {}).at("flag_recall")));
+  DiagnosticsTable late = reference;
+  for (Timestamp& t : late.t) t += 2'000'000;
+  EXPECT_TRUE(std::isnan(DiagnosticsMetrics(Table(), {}, &late).at("flag_precision")));
+}
+
 TEST(DiagnosticsMetricsTest, TableWithoutConfidencesGivesNaN) {
   DiagnosticsTable t;
   t.columns = {"something"};

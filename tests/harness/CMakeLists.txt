@@ -36,3 +36,11 @@ if(TARGET gauntlet_harness)
     SOURCES scenario_camera_test.cpp
     LIBS gauntlet_harness)
 endif()
+
+# The reference alignment risk of a scan (the yardstick of the adaptive
+# state direction's flags) on hand-built scans of known geometry.
+if(TARGET gauntlet_harness)
+  gauntlet_test(harness_alignment_reference_test
+    SOURCES alignment_reference_test.cpp
+    LIBS gauntlet_harness)
+endif()

@@ -128,6 +128,46 @@ TEST(LidarTest, RangesFromTheCentreMatchTheWalls) {
   EXPECT_EQ(scan.stats.hard_returns, scan.stats.rays);
 }
 
+// Each hard return's truth is the geometry without noise: its range is the
+// analytic distance to the wall it hit (float: 1e-4 m) and its normal, in
+// the sensor frame of its fire time, is that wall's inner normal (facing
+// the sensor), for a sensor mounted rolled, pitched and yawed so the frame
+// change is exercised. Rays within 1 cm of a room edge are skipped (either
+// face may be hit there).
+TEST(LidarTest, TruthIsTheNoiseFreeRangeAndTheWallNormal) {
+  LidarConfig config = Quiet("vlp16");
+  config.range_noise_m = 0.02;
+  const Eigen::Matrix3d R_BS = (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()))
+                                   .toRotationMatrix();
+  const Pose X_BS = MakePose(R_BS, Eigen::Vector3d::Zero());
+  Lidar lidar(config, RoomMjcf(), "base", X_BS, 1);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Medium(), {});
+  ASSERT_EQ(scan.truth.size(), scan.scan.points.size());
+  int checked = 0;
+  double noise2 = 0.0;
+  for (std::size_t i = 0; i < scan.scan.points.size(); ++i) {
+    const Eigen::Vector3d d_S = Xyz(scan.scan.points[i]).normalized();
+    const Eigen::Vector3d d_W = R_BS * d_S;
+    const Wall wall = RoomHit(kCentre, d_W);
+    if (wall.edge < 0.01) continue;
+    const PointTruth& truth = scan.truth[i];
+    EXPECT_NEAR(truth.range_m, wall.range, 1e-4) << i;
+    Eigen::Vector3d n_W = Eigen::Vector3d::Zero();
+    n_W[wall.axis] = d_W[wall.axis] > 0.0 ? -1.0 : 1.0;
+    const Eigen::Vector3d n_S = R_BS.transpose() * n_W;
+    EXPECT_NEAR((Eigen::Vector3d(truth.normal_S[0], truth.normal_S[1], truth.normal_S[2]) - n_S).norm(), 0.0,
+                1e-5)
+        << i;
+    noise2 += std::pow(Xyz(scan.scan.points[i]).norm() - truth.range_m, 2);
+    ++checked;
+  }
+  EXPECT_GT(checked, 16 * 1700);
+  // The measured ranges do carry the noise the truth leaves out (σ within 5 %).
+  EXPECT_NEAR(std::sqrt(noise2 / checked), 0.02, 0.05 * 0.02);
+}
+
 // The scan pattern: ring = beam index at its elevation, azimuth turning
 // clockwise from the rear, t growing by one column period per column.
 TEST(LidarTest, SpinningPatternOrderAndTiming) {

@@ -144,6 +144,7 @@ struct Lidar::Impl {
   // its counts.
   std::vector<LidarPoint> block_points;
   std::vector<ReturnLabel> block_labels;
+  std::vector<PointTruth> block_truth;
   std::vector<LidarScanStats> block_stats;
   // Per-thread buffers of one block, reused across blocks and scans.
   struct Scratch {
@@ -392,10 +393,13 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
   const std::size_t slice = static_cast<std::size_t>(block) * kBlockRays * kMaxReturns;
   LidarPoint* points = block_points.data() + slice;
   ReturnLabel* labels = block_labels.data() + slice;
+  PointTruth* truth = block_truth.data() + slice;
   LidarScanStats& stats = block_stats[static_cast<std::size_t>(block)];
   int written = 0;
+  // `R_WS` and `normal_W` (the hit's, a hard target only; else null) give
+  // the point's truth.
   const auto emit = [&](const PatternRay& ray, double range_m, double intensity, ReturnLabel label,
-                        int k) {
+                        int k, float true_range_m, const Eigen::Matrix3f& R_WS, const float* normal_W) {
     LidarPoint& p = points[written];
     const Eigen::Vector3d xyz = range_m * ray.d_S;
     p.x = static_cast<float>(xyz.x());
@@ -407,12 +411,22 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
     p.ring = ray.ring;
     p.return_index = static_cast<std::uint8_t>(k);
     labels[written] = label;
+    PointTruth& truth_k = truth[written];
+    truth_k.range_m = true_range_m;
+    if (normal_W != nullptr) {  // R_WSᵀ n_W
+      for (int a = 0; a < 3; ++a) {
+        truth_k.normal_S[a] = R_WS(0, a) * normal_W[0] + R_WS(1, a) * normal_W[1] + R_WS(2, a) * normal_W[2];
+      }
+    } else {
+      truth_k.normal_S[0] = truth_k.normal_S[1] = truth_k.normal_S[2] = 0.0f;
+    }
     stats.intensity_sum += p.intensity;
     ++written;
   };
 
   RayPacket& packet = buffers.packet;
   Eigen::Vector3d lane_origin_W[kPacketRays];  // the origins in W, for the medium
+  Eigen::Matrix3f lane_R_WS[kPacketRays];      // the sensor's attitude, for the truth normals
   const double* offset = scene->scene_offset();
   const float tfar = static_cast<float>(config.max_range_m);
   std::size_t hint = 0;
@@ -441,6 +455,7 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
       packet.tfar[j] = tfar;
       packet.time[j] = ray.time;
       lane_origin_W[j] = X_WS.translation();
+      lane_R_WS[j] = X_WS.linear().cast<float>();
     }
     scene->IntersectPacket(packet, lanes);
 
@@ -460,8 +475,9 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
         const CounterRandom::Pair noise = Noise(2 * static_cast<std::uint64_t>(first_id + j));
         const double measured = i + config.receiver_noise * noise.second;
         if (!(i > 0.0 && measured >= config.detection_threshold)) continue;
+        const float normal_W[3] = {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]};
         emit(rays[j], distance + config.range_noise_m * noise.first, measured,
-             ReturnLabel::kHardTarget, 0);
+             ReturnLabel::kHardTarget, 0, distance, lane_R_WS[j], normal_W);
         ++stats.hard_returns;
         ++stats.points;
       }
@@ -477,7 +493,10 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
       bool hard = false, soft = false, cover = false;
       for (int k = 0; k < result.count; ++k) {
         const Return& ret = result.returns[k];
-        emit(rays[j], ret.range_m, ret.intensity, ret.label, k);
+        const bool is_hard = ret.label == ReturnLabel::kHardTarget;
+        emit(rays[j], ret.range_m, ret.intensity, ret.label, k,
+             is_hard ? cast.distance : static_cast<float>(ret.range_m), lane_R_WS[j],
+             is_hard ? cast.normal : nullptr);
         hard |= ret.label == ReturnLabel::kHardTarget;
         soft |= ret.label == ReturnLabel::kMedium;
         cover |= ret.label == ReturnLabel::kSensorCover;
@@ -545,6 +564,7 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
   if (s.block_points.size() < slots) {
     s.block_points.resize(slots);
     s.block_labels.resize(slots);
+    s.block_truth.resize(slots);
   }
   s.block_stats.assign(static_cast<std::size_t>(blocks), LidarScanStats{});
   s.arena->execute([&] {
@@ -573,6 +593,7 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
   }
   out.scan.points.reserve(static_cast<std::size_t>(out.stats.points));
   out.labels.reserve(static_cast<std::size_t>(out.stats.points));
+  out.truth.reserve(static_cast<std::size_t>(out.stats.points));
   for (int b = 0; b < blocks; ++b) {
     const std::size_t from = static_cast<std::size_t>(b) * kBlockRays * kMaxReturns;
     const auto count = static_cast<std::ptrdiff_t>(s.block_stats[static_cast<std::size_t>(b)].points);
@@ -580,6 +601,8 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
     const auto labels = s.block_labels.begin() + static_cast<std::ptrdiff_t>(from);
     out.scan.points.insert(out.scan.points.end(), points, points + count);
     out.labels.insert(out.labels.end(), labels, labels + count);
+    const auto truth = s.block_truth.begin() + static_cast<std::ptrdiff_t>(from);
+    out.truth.insert(out.truth.end(), truth, truth + count);
   }
   return out;
 }

@@ -8,6 +8,15 @@
 //                            flags the axis, s (NaN: never flagged in it)
 //   obscurant_fraction       mean fraction of in-range returns removed as
 //                            obscurants, over every update
+//   flag_precision           of the (update, axis) pairs flagged weak, the
+//                            fraction the reference also calls weak
+//   flag_recall              of the (update, axis) pairs the reference calls
+//                            weak, the fraction flagged
+// The last two need a reference table (weak_<axis> columns, one row per
+// scan, stamped when the estimator received it: harness::
+// ReferenceAlignment) and pair each registered update with the reference
+// row within 1 ms of it; updates without one are left out. NaN when no
+// pair is flagged (precision) or weak in the reference (recall).
 // An update belongs to a window when its time lies in one of the window's
 // intervals; a registered update is one whose `registration` column is 0
 // (updates without a registration carry no confidences). Every value is NaN
@@ -23,9 +32,11 @@
 
 namespace gauntlet::eval {
 
-// The metrics above; `window` empty means the whole run.
+// The metrics above; `window` empty means the whole run; `reference` may be
+// null (flag_precision and flag_recall are then NaN).
 std::map<std::string, double> DiagnosticsMetrics(const DiagnosticsTable& table,
-                                                 const std::vector<Interval>& window);
+                                                 const std::vector<Interval>& window,
+                                                 const DiagnosticsTable* reference = nullptr);
 
 // Their names, in report order.
 std::vector<std::string> DiagnosticsMetricNames();

@@ -99,10 +99,19 @@ struct LidarScanStats {
   std::int64_t points = 0;
 };
 
+// The geometry behind one hard-target return, noise-free: what the
+// reference alignment risk of a scan is computed from (evaluation only).
+// Medium and cover returns carry a zero normal.
+struct PointTruth {
+  float range_m = 0.0f;                   // m along the point's ray, without range noise
+  float normal_S[3] = {0.0f, 0.0f, 0.0f};  // unit surface normal, sensor frame at fire time, facing the sensor
+};
+
 // A scan with what only evaluation may see.
 struct LabeledScan {
   LidarScan scan;
   std::vector<ReturnLabel> labels;  // one per point
+  std::vector<PointTruth> truth;    // one per point
   LidarScanStats stats;
 };
 
