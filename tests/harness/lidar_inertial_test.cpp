@@ -222,7 +222,10 @@ degradations:
 // Degeneracy detection does not depend on where the world is (issue
 // check): long_corridor placed at yaw 0°, 45° and 90°, and offset by 1 km,
 // gives the same mean confidences in the corridor (within 0.05) and flags
-// the forward axis, which the robot drives along. Confidences are taken
+// the forward axis, which the robot drives along; the flags agree with the
+// reference (noise-free Gelfand matrix, body axes) equally well at every
+// placement (recall within 0.05; 0.77 over the run's first 20 s, where the
+// start area's scans are already near-degenerate to the reference). Confidences are taken
 // about the sensor in the body frame, so only the simulation's noise
 // differs between placements (each placement moves every ray).
 TEST(DirectionConfidencePlacementTest, CorridorReadsTheSameWhereverTheWorldIsPlaced) {
@@ -250,8 +253,12 @@ estimators:
     const reports::RunReport report = RunScenario(ParseScenario(yaml, "placement.yaml", TheCatalog()),
                                                   TheCatalog(), RunOptions{});
     // From 8 s on the robot is past the furnished start area (x > 12 m).
-    return eval::DiagnosticsMetrics(report.estimators.front().seeds.front().diagnostics,
-                                    {{FromSeconds(8.0), FromSeconds(20.0)}});
+    auto m = eval::DiagnosticsMetrics(report.estimators.front().seeds.front().diagnostics,
+                                      {{FromSeconds(8.0), FromSeconds(20.0)}});
+    // The reference (the noise-free Gelfand matrix, in body axes) over the
+    // whole run, wherever the world is.
+    m["whole_run_flag_recall"] = report.estimators.front().seeds.front().metrics.at("flag_recall");
+    return m;
   };
   const auto reference = confidences(0.0, 0.0, 0.0);
   EXPECT_GE(reference.at("weak_fraction_x"), 0.9);
@@ -270,6 +277,7 @@ estimators:
     }
     EXPECT_GE(m.at("weak_fraction_x"), 0.9) << where;
     EXPECT_EQ(m.at("weak_fraction_y"), 0.0) << where;
+    EXPECT_NEAR(m.at("whole_run_flag_recall"), reference.at("whole_run_flag_recall"), 0.05) << where;
   }
 }
 
