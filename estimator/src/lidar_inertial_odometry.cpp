@@ -52,6 +52,9 @@ std::vector<ParamSpec> LioParamSpecs(bool adaptive) {
       {"lidar", std::string(), 0, 0, "name of the LiDAR to use; empty takes the first"},
       {"weak_confidence_threshold", d.observability.weak_confidence_threshold, 0.0, 1.0,
        "an axis whose confidence gamma is below this is flagged weak"},
+      {"weak_max_condition", d.observability.max_condition, 0.0, 1e12,
+       "an axis with low confidence is flagged only where the scan's Gelfand matrix has a direction along it "
+       "more than this factor weaker than the strongest; 0: confidence alone"},
       {"direction_vote", std::string("soft"), 0, 0,
        "how correspondences vote for axes: soft (each splits its vote by its information per axis), "
        "per_group (largest translation and largest rotation entry) or six_way (one label among all "
@@ -114,6 +117,7 @@ LioParams LioParamsFrom(const ParamMap& m, bool adaptive) {
   p.obscurant_filter = adaptive && std::get<bool>(m.at("obscurant_filter"));
   p.adaptive_scale = adaptive && std::get<bool>(m.at("adaptive_scale"));
   p.observability.weak_confidence_threshold = Num(m, "weak_confidence_threshold");
+  p.observability.max_condition = Num(m, "weak_max_condition");
   p.observability.moment_scale_m = Num(m, "moment_scale_m");
   const std::string vote = std::get<std::string>(m.at("direction_vote"));
   if (vote == ToString(LabelVote::kSoft)) {

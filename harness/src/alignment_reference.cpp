@@ -34,15 +34,7 @@ ReferenceAlignment ComputeReferenceAlignment(const sensors::LabeledScan& scan, c
   std::nth_element(ranges.begin(), ranges.begin() + static_cast<std::ptrdiff_t>(ranges.size() / 2), ranges.end());
   out.moment_scale_m = ranges[ranges.size() / 2];
   out.risk = estimator::ComputeAlignmentRisk(returns, out.moment_scale_m);
-  // A direction is weak when the strongest is more than max_condition times
-  // stronger (ascending eigenvalues: the weak ones come first).
-  const double strongest = out.risk.eigenvalues(5);
-  for (int k = 0; k < 5; ++k) {
-    if (!(strongest > params.max_condition * out.risk.eigenvalues(k))) break;
-    int axis = 0;
-    out.risk.eigenvectors.col(k).cwiseAbs().maxCoeff(&axis);
-    out.weak[static_cast<std::size_t>(axis)] = true;
-  }
+  out.weak = estimator::WeakDirections(out.risk, params.max_condition);
   return out;
 }
 

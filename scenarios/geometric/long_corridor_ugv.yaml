@@ -30,14 +30,14 @@ expect:
   - {metric: flag_latency_x_s, estimator: so, max: 1.0, window: {in_zone: corridor}}
   - {metric: weak_fraction_x, estimator: so, min: 0.8, window: {in_zone: corridor}}
   # Against the reference (the noise-free Gelfand matrix at the true pose):
-  # in the corridor the flags find the free axis on every scan. Measured
-  # precision 0.88 (3 seeds): roll is also flagged on 6-16 % of the
-  # corridor's scans, which the reference holds; the issue's 0.9 is not
-  # met yet.
+  # in the corridor the flags find the free axis on every scan and flag
+  # little else (measured recall 1.0, precision 0.96, 3 seeds).
   - {metric: flag_recall, estimator: so, min: 0.9, window: {in_zone: corridor}}
-  - {metric: flag_precision, estimator: so, min: 0.8, window: {in_zone: corridor}}
-  # Drift over the corridor: super_odometry no worse than the baseline.
-  # (Measured: a fortieth of it, 6.9 % of the distance median over 3 seeds.
-  # The estimator is meant to hold 2 % here; that bound is not met yet, see
-  # docs/lidar-inertial-odometry.md.)
+  - {metric: flag_precision, estimator: so, min: 0.9, window: {in_zone: corridor}}
+  # Drift over the corridor: super_odometry no worse than the baseline
+  # (measured: a sixtieth of it) and, measured, 4.6 % of the distance driven
+  # there (median of 3 seeds). The estimator is meant to hold 2 %; that
+  # bound is not met yet (docs/lidar-inertial-odometry.md), so this one only
+  # guards the measured figure.
   - {metric: endpoint_drift_pct, estimator: so, max_ratio_to: lio, max: 1.0, window: {in_zone: corridor}}
+  - {metric: endpoint_drift_pct, estimator: so, max: 6.0, window: {in_zone: corridor}}

@@ -373,8 +373,39 @@ TEST(DirectionConfidenceTest, ElongatedHallAgreesWithGelfand) {
   ObservabilityParams six_way;
   six_way.vote = LabelVote::kSixWay;
   six_way.weak_confidence_threshold = 0.3;
+  six_way.max_condition = 0.0;  // confidences alone, as the paper
   const ObservabilityDiagnostics paper = AnalyzeObservability(corr, six_way);
   EXPECT_EQ(paper.weak, Weak({Axis::kX})) << Describe(paper.gamma);
+  // The alignment risk vetoes that flag: the hall's Gelfand matrix is far
+  // from degenerate (its condition number is below 1000), so x keeps its
+  // LiDAR information.
+  six_way.max_condition = 1000.0;
+  EXPECT_LT(d.gelfand_condition_number, 1000.0);
+  EXPECT_EQ(AnalyzeObservability(corr, six_way).weak, Weak({})) << Describe(paper.gamma);
+}
+
+// WeakDirections on a known spectrum, λ = 1e-6, 1, 10, 100, 1000, 1e4:
+// at a bound of 1000, λ1 and λ2 lie more than 1000 times below the largest
+// (weak), λ3 exactly 1000 times (held); at 1e5 only λ1; at 1e12 none
+// (1e4 / 1e-6 = 1e10). Each weak direction marks its dominant axis: λ1's
+// eigenvector is mostly y with some x, λ2's is yaw.
+TEST(DirectionConfidenceTest, WeakDirectionsAreTheEigenvaluesFarBelowTheLargest) {
+  AlignmentRisk risk;
+  risk.eigenvalues << 1e-6, 1.0, 10.0, 100.0, 1000.0, 1e4;
+  // Eigenvectors: λ1 along y (with a little x), λ2 along yaw, the rest on
+  // the remaining axes.
+  risk.eigenvectors.setZero();
+  risk.eigenvectors(1, 0) = 0.9;
+  risk.eigenvectors(0, 0) = std::sqrt(1.0 - 0.81);
+  risk.eigenvectors(5, 1) = 1.0;
+  risk.eigenvectors(2, 2) = 1.0;
+  risk.eigenvectors(3, 3) = 1.0;
+  risk.eigenvectors(4, 4) = 1.0;
+  risk.eigenvectors(0, 5) = 1.0;
+  EXPECT_EQ(WeakDirections(risk, 1000.0), Weak({Axis::kY, Axis::kYaw}));
+  EXPECT_EQ(WeakDirections(risk, 1e5), Weak({Axis::kY}));
+  EXPECT_EQ(WeakDirections(risk, 1e12), Weak({}));
+  EXPECT_EQ(WeakDirections(AlignmentRisk{}, 1000.0), Weak({}));  // C = 0: nothing to call weak
 }
 
 TEST(DirectionConfidenceTest, OpenPlaneLeavesInPlaneMotionWeak) {

@@ -112,6 +112,8 @@ void ObservabilityParams::Validate(const SourceLocation& where, std::string_view
         moment_scale_m, "must be a finite length > 0 m");
   CheckField(weak_confidence_threshold >= 0.0 && weak_confidence_threshold <= 1.0, where, path,
         "weak_confidence_threshold", weak_confidence_threshold, "must be in [0, 1]");
+  CheckField(std::isfinite(max_condition) && max_condition >= 0.0, where, path, "max_condition", max_condition,
+        "must be a finite number >= 0 (0: confidences alone)");
 }
 
 Vector6d ObservabilityVector(const PlaneCorrespondence& c, double moment_scale_m) {
@@ -231,6 +233,18 @@ AlignmentRisk ComputeAlignmentRisk(std::span<const PlaneCorrespondence> correspo
   return out;
 }
 
+std::array<bool, 6> WeakDirections(const AlignmentRisk& risk, double max_condition) {
+  std::array<bool, 6> weak{};
+  const double strongest = risk.eigenvalues(5);
+  for (int k = 0; k < 5; ++k) {  // ascending: the weak ones come first
+    if (!(strongest > max_condition * risk.eigenvalues(k))) break;
+    int axis = 0;
+    risk.eigenvectors.col(k).cwiseAbs().maxCoeff(&axis);
+    weak[static_cast<std::size_t>(axis)] = true;
+  }
+  return weak;
+}
+
 std::array<bool, 6> FlagWeakAxes(const Vector6d& gamma, double threshold) {
   std::array<bool, 6> weak{};
   for (int i = 0; i < 6; ++i) weak[static_cast<std::size_t>(i)] = gamma(i) < threshold;
@@ -285,6 +299,10 @@ ObservabilityDiagnostics AnalyzeObservability(std::span<const PlaneCorrespondenc
   ObservabilityDiagnostics out;
   out.gamma = confidence.gamma;
   out.weak = FlagWeakAxes(confidence.gamma, params.weak_confidence_threshold);
+  if (params.max_condition > 0.0) {
+    const std::array<bool, 6> at_risk = WeakDirections(risk, params.max_condition);
+    for (std::size_t i = 0; i < 6; ++i) out.weak[i] = out.weak[i] && at_risk[i];
+  }
   out.label_counts = confidence.label_counts;
   out.num_correspondences = static_cast<int>(correspondences.size());
   out.num_labelled = confidence.num_labelled;

@@ -154,6 +154,13 @@ struct ObservabilityParams {
   double weak_confidence_threshold = 0.1;
   // How correspondences vote (LabelVote).
   LabelVote vote = LabelVote::kSoft;
+  // The alignment risk's say: an axis with γ below the threshold is flagged
+  // only when the scan's Gelfand matrix (moments over moment_scale_m) also
+  // has a direction dominated by that axis whose eigenvalue lies more than
+  // this factor below the largest (WeakDirections). The share of votes says
+  // which axes few correspondences hold; the eigen-analysis says whether
+  // those few still hold it. 0: γ alone, as the paper. ≥ 0.
+  double max_condition = 1000.0;
 
   // Throws InputError naming the field, the value and the rule.
   void Validate(const SourceLocation& where = {},
@@ -227,6 +234,11 @@ struct AlignmentRisk {
   // The axis with the largest |component| of WeakestDirection().
   Axis WeakestAxis() const;
 };
+
+// The axes of the weak directions of C: each eigen-direction whose
+// eigenvalue lies more than `max_condition` below the largest marks the
+// axis that dominates it (none when C = 0). max_condition > 0.
+std::array<bool, 6> WeakDirections(const AlignmentRisk& risk, double max_condition);
 
 // Builds C from the correspondences and decomposes it. L = moment_scale_m
 // (> 0) sets the units of the rotation rows; it changes the condition number
