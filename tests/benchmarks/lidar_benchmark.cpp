@@ -9,6 +9,7 @@
 // Counters (wall clock, UseRealTime):
 //   Mrays_per_s  rays cast and shaded per wall second, millions
 //   points_per_scan  returns per scan
+//   medium_returns_per_scan  rays whose returns include one from the medium
 // (the Time column is the wall time per 65,536-ray scan)
 //
 // Project goals (issue 3; a benchmark never fails on them): clear air
@@ -94,15 +95,18 @@ void BM_LidarScan(benchmark::State& state, const World& (*world)(), Air air) {
   }
   const sensors::Medium medium = MediumFor(air, w.start);
   std::int64_t index = 0;
-  std::int64_t points = 0;
+  std::int64_t points = 0, medium_returns = 0;
   for (auto _ : state) {
     const sensors::LabeledScan scan = lidar.Scan(index++, 0, motion, medium, {});
     points += scan.stats.points;
+    medium_returns += scan.stats.medium_returns;
     benchmark::DoNotOptimize(scan.scan.points.data());
   }
   const double rays = static_cast<double>(config.RaysPerScan()) * static_cast<double>(state.iterations());
   state.counters["Mrays_per_s"] = benchmark::Counter(rays * 1e-6, benchmark::Counter::kIsRate);
   state.counters["points_per_scan"] = static_cast<double>(points) / static_cast<double>(state.iterations());
+  state.counters["medium_returns_per_scan"] =
+      static_cast<double>(medium_returns) / static_cast<double>(state.iterations());
 }
 
 BENCHMARK_CAPTURE(BM_LidarScan, office_clear, &Office, Air::kClear)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

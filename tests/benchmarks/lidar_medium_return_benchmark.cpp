@@ -3,10 +3,12 @@
 // MediumReturnModel::Evaluate per ray: the homogeneous table (fog from the
 // sensor, α and R0 varying over a cycle of 64 rays; far targets, and near
 // ones short of the free peak, read from the cut-maximum table), and the
-// running sums of the general path (a smoke box ahead in clear air, two
-// separate layers, a smoke box inside fog as MediumState::Segments returns
-// it, fog beginning 3 m out, a target standing in a smoke box, where the
-// grid runs on to R0 + cτ_H/2). For scale, the medium query every such ray makes first:
+// general path: the closed form of a compact medium (a smoke box 2.4-3 m
+// deep ahead in clear air; a target standing 1-4.2 m inside a smoke box,
+// the deeper ones from prefix sums), the prefix sums of a medium up to 96
+// cells deep (two separate layers), and the running sums of a deeper one (a
+// smoke box inside fog as MediumState::Segments returns it, fog beginning
+// 3 m out). For scale, the medium query every such ray makes first:
 // MediumState::Segments through one box and through an empty state. The
 // time per iteration is the time per ray.
 #include <cmath>

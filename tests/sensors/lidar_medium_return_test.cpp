@@ -319,6 +319,120 @@ TEST(MediumReturnTest, RandomProfilesMatchReference) {
   }
 }
 
+// Random media of 1-3 segments (α log-uniform in [0.005, 5] 1/m, gaps
+// allowed) whose extent from the nearest medium at or beyond the overlap
+// start to the last before R0 lies in [extent_min, extent_max]; R0 inside
+// the last segment or behind it. Returns the worst relative strength error
+// and range error against Reference.
+struct Worst {
+  double strength = 0.0;
+  double range_m = 0.0;
+};
+Worst CompareOverExtents(double extent_min, double extent_max, int trials, unsigned seed) {
+  std::mt19937 rng(seed);
+  const auto uniform = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+  Worst worst;
+  for (int trial = 0; trial < trials; ++trial) {
+    const double start = 0.9 + 15.0 * uniform() * uniform();
+    const double extent = extent_min + (extent_max - extent_min) * uniform();
+    const int count = 1 + static_cast<int>(uniform() * 3.0);
+    Segments profile;
+    // Cut points inside [start, start + extent], alternating medium and gaps
+    // (a gap only between segments).
+    std::vector<double> cuts{start, start + extent};
+    for (int k = 1; k < 2 * count - 1; ++k) cuts.push_back(start + extent * uniform());
+    std::sort(cuts.begin(), cuts.end());
+    for (int k = 0; k < count; ++k) {
+      const double s0 = cuts[static_cast<std::size_t>(2 * k)];
+      const double s1 = cuts[static_cast<std::size_t>(std::min(2 * k + 1, 2 * count - 1))];
+      if (s1 > s0) profile.push_back({s0, s1, 0.005 * std::pow(1000.0, uniform())});
+    }
+    if (profile.empty()) continue;
+    // The target at the medium's end (the cut) or behind it.
+    const double r0 = uniform() < 0.5 ? start + extent : start + extent + 20.0 * uniform();
+    if (start + extent > r0) continue;
+    const SoftReturn reference = Model().Reference(profile, r0);
+    const SoftReturn soft = Model().Evaluate(profile, r0);
+    if (!(reference.strength > 0.0)) continue;
+    worst.strength = std::max(worst.strength, std::abs(soft.strength / reference.strength - 1.0));
+    worst.range_m = std::max(worst.range_m, std::abs(soft.range_m - reference.range_m));
+  }
+  return worst;
+}
+
+TEST(MediumReturnTest, CompactMediaHaveTheClosedFormMaximum) {
+  // Within L/2 of its nearest part the medium's whole echo is in every
+  // window from e to a + L, and P's maximum is the closed form
+  // ½ (M0 + |Mz|) (medium_return.cpp, IntegrateCompact): only the 0.2 m
+  // pieces' second-order integrals err, and Reference's 2 mm range steps.
+  // Measured over these 150 media: 1.9e-4 in strength and 1 mm in range;
+  // tolerances 1e-3 and 3 mm.
+  const Worst worst = CompareOverExtents(0.05, 0.5 * kPulseLength, 150, 5);
+  EXPECT_LT(worst.strength, 1e-3);
+  EXPECT_LT(worst.range_m, 0.003);
+}
+
+TEST(MediumReturnTest, ModerateMediaMatchReferenceFromTheirPrefixSums) {
+  // Beyond L/2 and up to 96 cells (19 m): P at the nodes from prefix sums,
+  // refined by a parabola, as the running sums do, so with their
+  // tolerances: measured over these 150 media 2.6e-4 and 4 mm (a flat
+  // maximum on a kink of P'', as RandomProfilesMatchReference explains),
+  // tolerances 2e-3 and 0.03 m.
+  const Worst worst = CompareOverExtents(0.5 * kPulseLength, 19.0, 150, 6);
+  EXPECT_LT(worst.strength, kGeneralStrength);
+  EXPECT_LT(worst.range_m, 0.03);
+}
+
+TEST(MediumReturnTest, PathsAgreeAcrossTheCompactLimit) {
+  // One smoke layer 1 mm either side of L/2 deep: the closed form and the
+  // prefix sums give nearly the same return (the layer differs by 2 mm).
+  for (const double alpha : {0.02, 0.3, 3.0}) {
+    for (const double start : {1.5, 4.0, 12.0}) {
+      const SoftReturn compact = Model().Evaluate({{start, start + 0.5 * kPulseLength - 1e-3, alpha}}, 40.0);
+      const SoftReturn prefix = Model().Evaluate({{start, start + 0.5 * kPulseLength + 1e-3, alpha}}, 40.0);
+      EXPECT_NEAR(compact.strength, prefix.strength, kGeneralStrength * prefix.strength) << alpha << " " << start;
+      EXPECT_NEAR(compact.range_m, prefix.range_m, kGeneralRange) << alpha << " " << start;
+    }
+  }
+}
+
+TEST(MediumReturnTest, StrengthBoundHoldsAndIsTightForAThinSheet) {
+  // The bound of medium_return.h over the random profiles of the test
+  // above, against Evaluate (which the sensor skips when the bound says the
+  // return cannot be seen): never below it.
+  std::mt19937 rng(3);
+  const auto uniform = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+  for (int trial = 0; trial < 400; ++trial) {
+    const int count = 1 + static_cast<int>(uniform() * 4.0);
+    Segments profile;
+    double s = uniform() < 0.3 ? 0.0 : 20.0 * uniform();
+    double tau = 0.0;
+    const double r0 = 1.0 + 99.0 * uniform();
+    for (int k = 0; k < count; ++k) {
+      const double length = 0.05 + 30.0 * uniform() * uniform();
+      const double alpha = 0.005 * std::pow(1000.0, uniform());
+      // Clipped to R0, as MediumState::Segments returns them.
+      if (s < r0) {
+        profile.push_back({s, std::min(s + length, r0), alpha});
+        tau += alpha * (profile.back().s1 - profile.back().s0);
+      }
+      s += length + (uniform() < 0.5 ? 0.0 : 10.0 * uniform());
+    }
+    const double bound = Model().StrengthBound(profile, r0, std::exp(-2.0 * tau));
+    EXPECT_GE(bound, Model().Evaluate(profile, r0).strength) << "trial " << trial;
+  }
+  // A 1 cm sheet at 10 m of α = 1: strength π β (1 - e^{-0.02}) / (2α) /
+  // 10.005² (ThinSheetReturnsItsIntegralAtItsOwnRange), the bound π β
+  // (1 - e^{-0.02}) / (2α) / 10² with its 1 % margin: 1.011 times it.
+  const Segments sheet{{10.0, 10.01, 1.0}};
+  const double bound = Model().StrengthBound(sheet, 30.0, std::exp(-0.02));
+  const double strength = Model().Evaluate(sheet, 30.0).strength;
+  EXPECT_NEAR(bound / strength, 1.01 * 10.005 * 10.005 / 100.0, 1e-3);
+  // Nothing before the overlap start, or behind the target, is bounded.
+  EXPECT_EQ(Model().StrengthBound({{0.0, 0.85, 5.0}}, 30.0, std::exp(-8.5)), 0.0);
+  EXPECT_EQ(Model().StrengthBound({{12.0, 14.0, 1.0}}, 11.0, 1.0), 0.0);
+}
+
 TEST(MediumReturnTest, ShorterPulseShortensTheWindow) {
   // τ_H = 10 ns: L = 2.998 m. A thin sheet still reads its own range and
   // its integral (the result does not depend on L; see the thin-sheet test).

@@ -317,14 +317,12 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   const bool has_target = std::isfinite(hit.distance) && hit.distance <= config.max_range_m;
   const double target_range = has_target ? hit.distance : config.max_range_m;
   double transmittance = 1.0;  // two-way, exp(-2 ∫α)
-  lidar_internal::SoftReturn soft;
   if (!medium.empty()) {
     const Eigen::Vector3d dir(hit.dir[0], hit.dir[1], hit.dir[2]);
     medium.Segments(hit.origin_W, dir, target_range, kLidarWavelengthNm, segments);
     double tau = 0.0;
     for (const auto& s : segments) tau += s.alpha * (s.s1 - s.s0);
     transmittance = std::exp(-2.0 * tau);
-    if (!segments.empty()) soft = medium_model.Evaluate(segments, target_range);
   }
 
   // Candidates, measured with receiver noise (P_d = Φ((i - th) / σ)).
@@ -341,12 +339,30 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
                    ReturnLabel::kHardTarget};
     hard_ok = i > 0.0 && hard_return.intensity >= config.detection_threshold;
   }
-  if (soft.strength > 0.0 && soft.range_m >= config.min_range_m) {
-    const double i = config.intensity_scale * soft.strength * window;
-    const double sigma = medium_sigma_m;
+  if (!medium.empty() && !segments.empty()) {
+    // The medium's return is integrated only where it can be seen: its noise
+    // is drawn first (by the ray's counter, so the order is free), and an
+    // upper bound on its strength decides whether it could be detected and,
+    // in the strongest and last modes, whether it could be reported beside
+    // the hard return. The points are the same as integrating every ray.
     const CounterRandom::Pair n = Noise(2 * id + 1);
-    soft_return = {soft.range_m + sigma * n.first, i + config.receiver_noise * n.second, ReturnLabel::kMedium};
-    soft_ok = soft_return.intensity >= config.detection_threshold;
+    const double noise = config.receiver_noise * n.second;
+    const double most =
+        config.intensity_scale * medium_model.StrengthBound(segments, target_range, transmittance) * window +
+        noise;
+    bool seen = most >= config.detection_threshold;
+    if (seen && hard_ok) {
+      seen = config.return_mode == ReturnMode::kDual ||
+             (config.return_mode == ReturnMode::kStrongest && most > hard_return.intensity);
+    }
+    if (seen) {
+      const lidar_internal::SoftReturn soft = medium_model.Evaluate(segments, target_range);
+      if (soft.strength > 0.0 && soft.range_m >= config.min_range_m) {
+        const double i = config.intensity_scale * soft.strength * window;
+        soft_return = {soft.range_m + medium_sigma_m * n.first, i + noise, ReturnLabel::kMedium};
+        soft_ok = soft_return.intensity >= config.detection_threshold;
+      }
+    }
   }
   if (!hard_ok && !soft_ok) return out;
   if (hard_ok != soft_ok) {

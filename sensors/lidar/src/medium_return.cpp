@@ -619,6 +619,165 @@ double SheetMass(double x) {
   return -em - x * (1.0 + em);
 }
 
+// A compact medium: all of it within e - a <= L/2 (a = r_start, e =
+// r_end). Then max_R P(R) has a closed form. The periodic extension of
+// Eq. (1) over the whole medium,
+//   Q(R) = ½ [M0 - Re(e^{iωR} Mz)] = ½ [M0 - |Mz| cos(ωR + φ)],
+// M0 = ∫_a^e f, Mz = ∫_a^e f e^{-iωr}, φ = arg Mz,
+// bounds P everywhere (P integrates part of the same f ≥ 0 against the same
+// K ≥ 0) and equals it for R in [e, a + L], where the window [R - L, R]
+// holds every r of the medium. Q' = (ω/2) Im(e^{iωR} Mz) = ∫ f (π/L)
+// sin(2π(R - r)/L) dr is ≥ 0 at R = a + L/2 (every R - r in [0, L/2]) and
+// ≤ 0 at R = e + L/2 (every R - r in [L/2, L]), so Q's maximum
+// ½ (M0 + |Mz|) is reached in [a + L/2, e + L/2] ⊂ [e, a + L], where
+// P = Q: it is P's maximum, at R* with ωR* + φ = π (mod 2π), and
+// R* <= e + L/2 <= R0 + L/2 as the model requires. M0 and Mz are summed
+// over pieces of at most `step_m` (kRampPieceMax on the overlap ramp)
+// by Eq. (2), equal within each run of one segment; there is no grid, no
+// window to slide and no search.
+struct CompactSums {
+  double mass;    // M0, 1/m²
+  Phasor phased;  // ∫ f e^{-iω(r - a)} dr, 1/m²
+};
+CompactSums IntegrateCompact(const Pulse& pulse, const AlphaSegment* seg, int count, double r_start,
+                             double r_end, double t2_start, double step_m) {
+  CompactSums sums{0.0, {0.0, 0.0}};
+  double t2 = t2_start;
+  Phasor at{1.0, 0.0};  // e^{-iω(x - a)}
+  double x = r_start;
+  for (int k = 0; k < count; ++k) {
+    const double s1 = std::min(seg[k].s1, r_end);
+    const double s0 = std::max(seg[k].s0, r_start);
+    if (!(s1 > s0)) continue;
+    if (s0 > x) {  // a clear gap: T² unchanged, the phasor turns
+      at = Mul(at, Turn(pulse.omega * (s0 - x)));
+      x = s0;
+    }
+    const double alpha = seg[k].alpha;
+    const double beta = pulse.beta_per_alpha * alpha;
+    while (x < s1) {
+      const bool ramp = x < pulse.overlap_full_m;
+      const double end = ramp ? std::min(s1, pulse.overlap_full_m) : s1;
+      const double longest = ramp ? kRampPieceMax : step_m;
+      const int pieces = std::max(1, static_cast<int>(std::ceil((end - x) / longest)));
+      const double d = (end - x) / pieces;
+      const PieceMoments moments = MomentsOf(alpha, pulse.omega, d);
+      if (ramp) {
+        for (int i = 0; i < pieces; ++i) {
+          const PieceIntegral part = IntegratePiece(pulse, beta * t2, x + (i + 0.5) * d, moments, at);
+          sums.mass += part.mass;
+          sums.phased.re += part.phased.re;
+          sums.phased.im += part.phased.im;
+          t2 *= moments.decay;
+          at = Mul(at, moments.turn);
+        }
+      } else {
+        // ξ = 1: g = q, g' = -2q/m, g'' = 6q/m², so
+        // g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - (3/2) A2 / m) / m], as in Sweep.
+        const double m2_3 = 3.0 * moments.m2;
+        const Phasor z2_3{3.0 * moments.z2.re, 3.0 * moments.z2.im};
+        for (int i = 0; i < pieces; ++i) {
+          const double inv_m = 1.0 / (x + (i + 0.5) * d);
+          const double wq = beta * t2 * inv_m * inv_m;
+          sums.mass += wq * (moments.m0 - 2.0 * inv_m * (moments.m1 - inv_m * m2_3));
+          const Phasor gz{moments.z0.re - 2.0 * inv_m * (moments.z1.re - inv_m * z2_3.re),
+                          moments.z0.im - 2.0 * inv_m * (moments.z1.im - inv_m * z2_3.im)};
+          const Phasor part = Mul(at, gz);
+          sums.phased.re += wq * part.re;
+          sums.phased.im += wq * part.im;
+          t2 *= moments.decay;
+          at = Mul(at, moments.turn);
+        }
+      }
+      x = end;
+    }
+  }
+  return sums;
+}
+
+// A medium of moderate extent, L/2 < e - a <= kPrefixMaxCells h: the prefix
+// sums of the cell integrals on a grid from a (cells of h cut at segment
+// edges, the overlap knee and e), S0_j = ∫_a^{min(a + jh, e)} f and
+// Sz_j = ∫ f e^{-iω(r - a)} over the same, so that at every node
+// R_j = a + j h Eq. (1) reads
+//   P_j = ½ [W0 - Re(e^{iω j h} Wz)], W = S_min(j, C) - S_max(j - n, 0),
+// C the cells holding medium: the running sums of Sweep without the ring,
+// the record or the early stop (the nodes end at e + L/2, where P's
+// maximum lies before: every R - r is then in [L/2, L], so P' <= 0).
+// Returns C; prefix0 and prefixz hold C + 1 entries.
+constexpr int kPrefixMaxCells = 96;
+int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, int count,
+               double r_start, double r_end, double t2_start, double* prefix0, Phasor* prefixz) {
+  const double h = grid.step_m;
+  const int cells = std::min(kPrefixMaxCells, static_cast<int>(std::ceil((r_end - r_start) / h)));
+  prefix0[0] = 0.0;
+  prefixz[0] = Phasor{};
+  double t2 = t2_start;
+  int k = 0;
+  while (k < count && std::min(seg[k].s1, r_end) <= r_start) ++k;
+  PieceMoments piece{};
+  double piece_alpha = -1.0, piece_length = -1.0;
+  int full_for = -1;  // the segment whose full-cell moments are loaded
+  PieceMoments full{};
+  double beta_full = 0.0;
+  for (int j = 0; j < cells; ++j) {
+    const double a = r_start + j * h;
+    const double b = std::min(a + h, r_end);
+    const Phasor& cell_phase = grid.phase[static_cast<std::size_t>(j % grid.cells_per_pulse)];
+    double c0 = 0.0;
+    Phasor cz{};
+    if (k < count && seg[k].s0 <= a && a + h <= std::min(seg[k].s1, r_end) &&
+        a >= pulse.overlap_full_m) {
+      // A full cell in one segment past the overlap ramp (as in Sweep).
+      if (full_for != k) {
+        full = FullCellMoments(pulse, grid, seg[k].alpha);
+        full.m2 *= 3.0;  // (3/2) A2
+        full.z2 = Scale(3.0, full.z2);
+        beta_full = pulse.beta_per_alpha * seg[k].alpha;
+        full_for = k;
+      }
+      const double inv_m = 1.0 / (a + 0.5 * h);
+      const double wq = beta_full * t2 * inv_m * inv_m;
+      c0 = wq * (full.m0 - 2.0 * inv_m * (full.m1 - inv_m * full.m2));
+      const Phasor gz{full.z0.re - 2.0 * inv_m * (full.z1.re - inv_m * full.z2.re),
+                      full.z0.im - 2.0 * inv_m * (full.z1.im - inv_m * full.z2.im)};
+      cz = Scale(wq, Mul(cell_phase, gz));
+      t2 *= full.decay;
+    } else {
+      // Cut by segment edges, the overlap knee or e: piece by piece.
+      double x = a;
+      Phasor at = cell_phase;
+      while (x < b) {
+        while (k < count && std::min(seg[k].s1, r_end) <= x) ++k;
+        if (k == count || seg[k].s0 >= b) break;  // clear to the cell's end
+        if (seg[k].s0 > x) {
+          at = Mul(at, Turn(pulse.omega * (seg[k].s0 - x)));
+          x = seg[k].s0;
+        }
+        double end = std::min(b, std::min(seg[k].s1, r_end));
+        if (x < pulse.overlap_full_m) end = std::min({end, pulse.overlap_full_m, x + kRampPieceMax});
+        const double d = end - x;
+        if (seg[k].alpha != piece_alpha || std::abs(d - piece_length) > 1e-12 * d) {
+          piece = MomentsOf(seg[k].alpha, pulse.omega, d);
+          piece_alpha = seg[k].alpha;
+          piece_length = d;
+        }
+        const PieceIntegral part =
+            IntegratePiece(pulse, pulse.beta_per_alpha * seg[k].alpha * t2, 0.5 * (x + end), piece, at);
+        c0 += part.mass;
+        cz.re += part.phased.re;
+        cz.im += part.phased.im;
+        t2 *= piece.decay;
+        at = Mul(at, piece.turn);
+        x = end;
+      }
+    }
+    prefix0[j + 1] = prefix0[j] + c0;
+    prefixz[j + 1] = {prefixz[j].re + cz.re, prefixz[j].im + cz.im};
+  }
+  return cells;
+}
+
 }  // namespace
 
 // The homogeneous table. In a fog from the sensor the free response P(R)
@@ -908,8 +1067,60 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
   const double r_start = std::max(pulse.overlap_start_m, segments.front().s0);
   const double r_end = std::min(segments[static_cast<std::size_t>(count - 1)].s1, hard_range_m);
   if (!(r_end > r_start)) return {};
+  const double depth_to_start = OpticalDepthTo(segments, r_start);
+  const double t2_start = depth_to_start == 0.0 ? 1.0 : std::exp(-2.0 * depth_to_start);
+  if (r_end - r_start <= 0.5 * pulse.length_m) {
+    // Compact: the closed form of IntegrateCompact, R* - a = (π - φ)/ω
+    // (mod L) taken in [L/2, e - a + L/2].
+    const CompactSums sums =
+        IntegrateCompact(pulse, segments.data(), count, r_start, r_end, t2_start, table.grid.step_m);
+    const double magnitude = std::sqrt(sums.phased.re * sums.phased.re + sums.phased.im * sums.phased.im);
+    const double value = 0.5 * (sums.mass + magnitude);
+    if (!(value > 0.0)) return {};
+    const double extent = r_end - r_start;
+    const double centre = 0.5 * (extent + pulse.length_m);
+    double offset = (kPi - std::atan2(sums.phased.im, sums.phased.re)) / pulse.omega;
+    offset += pulse.length_m * std::round((centre - offset) / pulse.length_m);
+    offset = std::clamp(offset, 0.5 * pulse.length_m, extent + 0.5 * pulse.length_m);
+    return {ReportedRange(pulse, r_start + offset, hard_range_m), kPi * value};
+  }
   const Grid& grid = table.grid;
   const double h = grid.step_m;
+  const int n = grid.cells_per_pulse;
+  if (r_end - r_start <= kPrefixMaxCells * h) {
+    // Moderate extent: P at the nodes from the prefix sums (PrefixSums),
+    // the best node refined by its neighbours' parabola (RefinePeak).
+    double prefix0[kPrefixMaxCells + 1];
+    Phasor prefixz[kPrefixMaxCells + 1];
+    const int cells =
+        PrefixSums(pulse, grid, segments.data(), count, r_start, r_end, t2_start, prefix0, prefixz);
+    const double upper = r_end + 0.5 * pulse.length_m;
+    const int nodes = static_cast<int>(std::ceil((upper - r_start) / h)) + 1;
+    // P does not fall before a + L/2 (every R - r in [0, L/2]), so the
+    // nodes from two before it on hold the maximum and its neighbours.
+    const int first = std::max(1, n / 2 - 2);
+    SweepPeak peak;
+    double previous = 0.0, previous2 = 0.0;
+    for (int j = first; j <= nodes; ++j) {
+      const int top = std::min(j, cells), bottom = std::max(j - n, 0);
+      const double w0 = prefix0[top] - prefix0[bottom];
+      const Phasor wz{prefixz[top].re - prefixz[bottom].re, prefixz[top].im - prefixz[bottom].im};
+      const Phasor& e = grid.phase[static_cast<std::size_t>(j % n)];  // e^{-iω j h}
+      const double value = 0.5 * (w0 - (e.re * wz.re + e.im * wz.im));
+      if (value > peak.value) {
+        peak = {j, value, previous, previous2, 0.0, false, false, 0.0};
+      } else if (peak.node == j - 1) {
+        peak.after = value;
+        peak.has_after = true;
+      }
+      previous2 = previous;
+      previous = value;
+    }
+    if (peak.node < 0) return {};
+    double value = 0.0;
+    const double range = RefinePeak(peak, r_start + peak.node * h, h, upper, value);
+    return {ReportedRange(pulse, range, hard_range_m), kPi * value};
+  }
   // Nodes land on R0 + L/2, or on the end of the longest grid when that is
   // beyond it.
   const double reach = std::min(hard_range_m + 0.5 * pulse.length_m, r_start + kMaxCells * h);
@@ -925,9 +1136,7 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
       beta_suffix_max[k] = running;
     }
   }
-  const double depth_to_start = OpticalDepthTo(segments, r_start);
-  SweepInput in{segments.data(), count, hard_range_m, r_start,
-                depth_to_start == 0.0 ? 1.0 : std::exp(-2.0 * depth_to_start), origin, cells, r_end,
+  SweepInput in{segments.data(), count, hard_range_m, r_start, t2_start, origin, cells, r_end,
                 beta_max, beta_suffix_max, suffix_count};
   double ring0[kMaxWindowCells];
   Phasor ring_z[kMaxWindowCells];
@@ -937,6 +1146,25 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
   double value = 0.0;
   const double range = RefinePeak(peak, origin + peak.node * h, h, reach, value);
   return {ReportedRange(pulse, range, hard_range_m), kPi * value};
+}
+
+double MediumReturnModel::StrengthBound(const std::vector<AlphaSegment>& segments,
+                                        double hard_range_m, double two_way_transmittance) const {
+  const Pulse& pulse = table_->pulse;
+  if (!(hard_range_m > pulse.overlap_start_m)) return 0.0;
+  double r_first = 0.0;  // 0 = no medium seen yet
+  double alpha_max = 0.0;
+  for (const AlphaSegment& s : segments) {
+    if (!(s.alpha > 0.0) || !(s.s1 > s.s0) || s.s1 <= pulse.overlap_start_m) continue;
+    if (s.s0 >= hard_range_m) break;  // ordered: the rest is hidden behind the target
+    if (r_first == 0.0) r_first = std::max(s.s0, pulse.overlap_start_m);
+    alpha_max = std::max(alpha_max, s.alpha);
+  }
+  if (r_first == 0.0) return 0.0;
+  constexpr double kMargin = 1.01;
+  const double absorbed = 0.5 * (1.0 - two_way_transmittance) / (r_first * r_first);
+  const double thin = alpha_max * (1.0 / r_first - 1.0 / hard_range_m);
+  return kMargin * kPi * pulse.beta_per_alpha * std::min(absorbed, thin);
 }
 
 SoftReturn MediumReturnModel::Reference(const std::vector<AlphaSegment>& segments_in,

@@ -60,12 +60,33 @@ class MediumReturnModel {
   // wavelength, ordered, from MediumState::Segments) and whose hard target
   // (or max range, when none) is at hard_range_m; medium beyond it is
   // ignored (the model's cut at R0). A medium that fills the
-  // ray from the sensor uniformly is read from the table (tens of ns); any
-  // other profile is integrated on a grid of L/30 ≈ 0.2 m with running sums
-  // and closed-form cell integrals (no per-cell exp), stopping as soon as no
-  // later R can win (a few hundred ns). Segments with α <= 0 or s1 <= s0 are
-  // ignored. Thread-safe; no allocation unless such segments are present.
+  // ray from the sensor uniformly is read from the table (tens of ns). Any
+  // other profile is integrated in pieces of at most L/30 ≈ 0.2 m with
+  // closed-form piece integrals (no per-piece exp): a medium within L/2 of
+  // its nearest part has its maximum in closed form; one up to 96 cells
+  // deep takes P at the nodes from prefix sums; a deeper one is swept with
+  // running sums, stopping as soon as no later R can win (each a few
+  // hundred ns). Segments with α <= 0 or s1 <= s0 are ignored. Thread-safe;
+  // no allocation unless such segments are present.
   SoftReturn Evaluate(const std::vector<AlphaSegment>& segments, double hard_range_m) const;
+
+  // An upper bound on Evaluate(segments, hard_range_m).strength that costs
+  // no integral, so that a ray whose medium return cannot be detected, or
+  // cannot outshine its hard return, skips Evaluate. two_way_transmittance
+  // is exp(-2 Σ α (s1 - s0)) over `segments` (what the caller attenuates
+  // its hard return by). With K <= 1, ξ <= 1, r >= r_first (the nearest
+  // medium at or beyond the overlap start, before R0) and β = b α (b the
+  // backscatter per extinction, a constant):
+  //   max_R P(R) <= ∫ f dr <= b / r_first² ∫ α T² dr
+  //               = b (T²(r_first) - T²(R0)) / (2 r_first²)
+  //              <= b (1 - two_way_transmittance) / (2 r_first²),
+  // the light the medium removes, all of it scattered back from the nearest
+  // medium; and <= b α_max (1/r_first - 1/R0) (T² <= 1), the smaller for a
+  // thin medium. It is tight for a thin sheet (max_R P -> its mass), and
+  // carries a 1 % margin over Evaluate's error against the exact integral
+  // (at most 0.1 % on the table, 0.03 % on the general path).
+  double StrengthBound(const std::vector<AlphaSegment>& segments, double hard_range_m,
+                       double two_way_transmittance) const;
 
   // The same by direct quadrature (slow; for tests): composite Simpson on
   // each smooth piece of [R - cτ_H, min(R, R0)] with steps of at most
