@@ -95,6 +95,9 @@ void BM_LidarScan(benchmark::State& state, const World& (*world)(), Air air) {
   }
   const sensors::Medium medium = MediumFor(air, w.start);
   std::int64_t index = 0;
+  // One scan first: the medium-return model builds its layer table on the
+  // first ray through a single layer, once per process.
+  lidar.Scan(index++, 0, motion, medium, {});
   std::int64_t points = 0, medium_returns = 0;
   for (auto _ : state) {
     const sensors::LabeledScan scan = lidar.Scan(index++, 0, motion, medium, {});

@@ -319,8 +319,8 @@ TEST(MediumReturnTest, RandomProfilesMatchReference) {
   }
 }
 
-// Random media of 1-3 segments (α log-uniform in [0.005, 5] 1/m, gaps
-// allowed) whose extent from the nearest medium at or beyond the overlap
+// Random media of 2-3 segments (α log-uniform in [0.005, 5] 1/m, gaps
+// allowed; a single layer takes the layer table) whose extent from the nearest medium at or beyond the overlap
 // start to the last before R0 lies in [extent_min, extent_max]; R0 inside
 // the last segment or behind it. Returns the worst relative strength error
 // and range error against Reference.
@@ -335,7 +335,7 @@ Worst CompareOverExtents(double extent_min, double extent_max, int trials, unsig
   for (int trial = 0; trial < trials; ++trial) {
     const double start = 0.9 + 15.0 * uniform() * uniform();
     const double extent = extent_min + (extent_max - extent_min) * uniform();
-    const int count = 1 + static_cast<int>(uniform() * 3.0);
+    const int count = 2 + static_cast<int>(uniform() * 2.0);
     Segments profile;
     // Cut points inside [start, start + extent], alternating medium and gaps
     // (a gap only between segments).
@@ -347,7 +347,7 @@ Worst CompareOverExtents(double extent_min, double extent_max, int trials, unsig
       const double s1 = cuts[static_cast<std::size_t>(std::min(2 * k + 1, 2 * count - 1))];
       if (s1 > s0) profile.push_back({s0, s1, 0.005 * std::pow(1000.0, uniform())});
     }
-    if (profile.empty()) continue;
+    if (profile.size() < 2) continue;
     // The target at the medium's end (the cut) or behind it.
     const double r0 = uniform() < 0.5 ? start + extent : start + extent + 20.0 * uniform();
     if (start + extent > r0) continue;
@@ -384,14 +384,57 @@ TEST(MediumReturnTest, ModerateMediaMatchReferenceFromTheirPrefixSums) {
 }
 
 TEST(MediumReturnTest, PathsAgreeAcrossTheCompactLimit) {
-  // One smoke layer 1 mm either side of L/2 deep: the closed form and the
-  // prefix sums give nearly the same return (the layer differs by 2 mm).
+  // One smoke layer 1 mm either side of L/2 deep, split in two so that it
+  // takes the general path: the closed form and the prefix sums give nearly
+  // the same return (the layer differs by 2 mm).
+  const auto split = [](double start, double end, double alpha) {
+    return Segments{{start, start + 0.2, alpha}, {start + 0.2, end, alpha}};
+  };
   for (const double alpha : {0.02, 0.3, 3.0}) {
     for (const double start : {1.5, 4.0, 12.0}) {
-      const SoftReturn compact = Model().Evaluate({{start, start + 0.5 * kPulseLength - 1e-3, alpha}}, 40.0);
-      const SoftReturn prefix = Model().Evaluate({{start, start + 0.5 * kPulseLength + 1e-3, alpha}}, 40.0);
+      const SoftReturn compact = Model().Evaluate(split(start, start + 0.5 * kPulseLength - 1e-3, alpha), 40.0);
+      const SoftReturn prefix = Model().Evaluate(split(start, start + 0.5 * kPulseLength + 1e-3, alpha), 40.0);
       EXPECT_NEAR(compact.strength, prefix.strength, kGeneralStrength * prefix.strength) << alpha << " " << start;
       EXPECT_NEAR(compact.range_m, prefix.range_m, kGeneralRange) << alpha << " " << start;
+    }
+  }
+}
+
+TEST(MediumReturnTest, LayerTableMatchesReference) {
+  // A single layer in clear air is read from its table (α 1e-4 .. 5 1/m,
+  // start 1 .. 200 m, depth 0.1 m .. L; deeper is the same as L), built
+  // from the general path and interpolated trilinearly in ln α, ln s0 and
+  // ln ℓ. Over these 200 layers (α 0.005 .. 5 1/m, start 1 .. 41 m, depth
+  // 0.1 .. 20 m, the target at the layer's end or behind it) the error was
+  // 6.3e-4 in strength (the table reads low where ln J is concave) and 5.6
+  // mm in range (the general path's own, at flat maxima): the general
+  // path's tolerances, 2e-3 and 0.01 m.
+  std::mt19937 rng(11);
+  const auto uniform = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+  for (int trial = 0; trial < 200; ++trial) {
+    const double alpha = 0.005 * std::pow(1000.0, uniform());
+    const double s0 = 1.0 + 40.0 * uniform() * uniform();
+    const double depth = 0.1 * std::pow(200.0, uniform());
+    const double r0 = uniform() < 0.5 ? s0 + depth : s0 + depth + 10.0 * uniform();
+    const Segments layer{{s0, s0 + depth, alpha}};
+    const SoftReturn reference = Model().Reference(layer, r0);
+    const SoftReturn table = Model().Evaluate(layer, r0);
+    EXPECT_NEAR(table.strength, reference.strength, kGeneralStrength * reference.strength)
+        << "trial " << trial;
+    EXPECT_NEAR(table.range_m, reference.range_m, kGeneralRange) << "trial " << trial;
+  }
+  // At the table's corners and past its last depth, against the same layer
+  // split in two (the general path).
+  for (const double alpha : {1e-4, 0.3, 5.0}) {
+    for (const double s0 : {1.0, 30.0, 200.0}) {
+      for (const double depth : {0.1, 4.0, 30.0}) {
+        const SoftReturn table = Model().Evaluate({{s0, s0 + depth, alpha}}, s0 + 40.0);
+        const SoftReturn general =
+            Model().Evaluate({{s0, s0 + 0.05, alpha}, {s0 + 0.05, s0 + depth, alpha}}, s0 + 40.0);
+        EXPECT_NEAR(table.strength, general.strength, kGeneralStrength * general.strength)
+            << alpha << " " << s0 << " " << depth;
+        EXPECT_NEAR(table.range_m, general.range_m, kGeneralRange) << alpha << " " << s0 << " " << depth;
+      }
     }
   }
 }

@@ -320,9 +320,11 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   if (!medium.empty()) {
     const Eigen::Vector3d dir(hit.dir[0], hit.dir[1], hit.dir[2]);
     medium.Segments(hit.origin_W, dir, target_range, kLidarWavelengthNm, segments);
-    double tau = 0.0;
-    for (const auto& s : segments) tau += s.alpha * (s.s1 - s.s0);
-    transmittance = std::exp(-2.0 * tau);
+    if (!segments.empty()) {
+      double tau = 0.0;
+      for (const auto& s : segments) tau += s.alpha * (s.s1 - s.s0);
+      transmittance = std::exp(-2.0 * tau);
+    }
   }
 
   // Candidates, measured with receiver noise (P_d = Φ((i - th) / σ)).

@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <mutex>
 #include <numbers>
 #include <vector>
 
@@ -778,6 +779,196 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
   return cells;
 }
 
+// The general path of Evaluate: any profile, by the closed form of a
+// compact medium, the prefix sums or the running sums.
+SoftReturn EvaluateGeneral(const Pulse& pulse, const Grid& grid_in,
+                           const std::vector<AlphaSegment>& segments_in, double hard_range_m) {
+  // General profile: the running sums of Eq. (1) with the medium cut at R0,
+  // on a grid ending at R0 + L/2 (beyond it P only falls).
+  std::vector<AlphaSegment> scratch;
+  const std::vector<AlphaSegment>& segments = CleanSegments(segments_in, scratch);
+  // The segments starting before R0; the rest is hidden behind the target.
+  const int count = static_cast<int>(
+      std::partition_point(segments.begin(), segments.end(),
+                           [hard_range_m](const AlphaSegment& s) { return s.s0 < hard_range_m; }) -
+      segments.begin());
+  if (count == 0) return {};
+  const double r_start = std::max(pulse.overlap_start_m, segments.front().s0);
+  const double r_end = std::min(segments[static_cast<std::size_t>(count - 1)].s1, hard_range_m);
+  if (!(r_end > r_start)) return {};
+  const double depth_to_start = OpticalDepthTo(segments, r_start);
+  const double t2_start = depth_to_start == 0.0 ? 1.0 : std::exp(-2.0 * depth_to_start);
+  if (r_end - r_start <= 0.5 * pulse.length_m) {
+    // Compact: the closed form of IntegrateCompact, R* - a = (π - φ)/ω
+    // (mod L) taken in [L/2, e - a + L/2].
+    const CompactSums sums =
+        IntegrateCompact(pulse, segments.data(), count, r_start, r_end, t2_start, grid_in.step_m);
+    const double magnitude = std::sqrt(sums.phased.re * sums.phased.re + sums.phased.im * sums.phased.im);
+    const double value = 0.5 * (sums.mass + magnitude);
+    if (!(value > 0.0)) return {};
+    const double extent = r_end - r_start;
+    const double centre = 0.5 * (extent + pulse.length_m);
+    double offset = (kPi - std::atan2(sums.phased.im, sums.phased.re)) / pulse.omega;
+    offset += pulse.length_m * std::round((centre - offset) / pulse.length_m);
+    offset = std::clamp(offset, 0.5 * pulse.length_m, extent + 0.5 * pulse.length_m);
+    return {ReportedRange(pulse, r_start + offset, hard_range_m), kPi * value};
+  }
+  const Grid& grid = grid_in;
+  const double h = grid.step_m;
+  const int n = grid.cells_per_pulse;
+  if (r_end - r_start <= kPrefixMaxCells * h) {
+    // Moderate extent: P at the nodes from the prefix sums (PrefixSums),
+    // the best node refined by its neighbours' parabola (RefinePeak).
+    double prefix0[kPrefixMaxCells + 1];
+    Phasor prefixz[kPrefixMaxCells + 1];
+    const int cells =
+        PrefixSums(pulse, grid, segments.data(), count, r_start, r_end, t2_start, prefix0, prefixz);
+    const double upper = r_end + 0.5 * pulse.length_m;
+    const int nodes = static_cast<int>(std::ceil((upper - r_start) / h)) + 1;
+    // P does not fall before a + L/2 (every R - r in [0, L/2]), so the
+    // nodes from two before it on hold the maximum and its neighbours.
+    const int first = std::max(1, n / 2 - 2);
+    SweepPeak peak;
+    double previous = 0.0, previous2 = 0.0;
+    for (int j = first; j <= nodes; ++j) {
+      const int top = std::min(j, cells), bottom = std::max(j - n, 0);
+      const double w0 = prefix0[top] - prefix0[bottom];
+      const Phasor wz{prefixz[top].re - prefixz[bottom].re, prefixz[top].im - prefixz[bottom].im};
+      const Phasor& e = grid.phase[static_cast<std::size_t>(j % n)];  // e^{-iω j h}
+      const double value = 0.5 * (w0 - (e.re * wz.re + e.im * wz.im));
+      if (value > peak.value) {
+        peak = {j, value, previous, previous2, 0.0, false, false, 0.0};
+      } else if (peak.node == j - 1) {
+        peak.after = value;
+        peak.has_after = true;
+      }
+      previous2 = previous;
+      previous = value;
+    }
+    if (peak.node < 0) return {};
+    double value = 0.0;
+    const double range = RefinePeak(peak, r_start + peak.node * h, h, upper, value);
+    return {ReportedRange(pulse, range, hard_range_m), kPi * value};
+  }
+  // Nodes land on R0 + L/2, or on the end of the longest grid when that is
+  // beyond it.
+  const double reach = std::min(hard_range_m + 0.5 * pulse.length_m, r_start + kMaxCells * h);
+  const int cells = std::max(1, static_cast<int>(std::ceil((reach - r_start) / h)));
+  const double origin = reach - cells * h;
+  double beta_suffix_max[kMaxSuffixSegments];
+  const int suffix_count = std::min(count, kMaxSuffixSegments);
+  const double beta_max = BetaMax(pulse, segments.data(), count);
+  if (suffix_count > 0) {
+    double running = suffix_count < count ? beta_max : 0.0;
+    for (int k = suffix_count - 1; k >= 0; --k) {
+      running = std::max(running, pulse.beta_per_alpha * segments[static_cast<std::size_t>(k)].alpha);
+      beta_suffix_max[k] = running;
+    }
+  }
+  SweepInput in{segments.data(), count, hard_range_m, r_start, t2_start, origin, cells, r_end,
+                beta_max, beta_suffix_max, suffix_count};
+  double ring0[kMaxWindowCells];
+  Phasor ring_z[kMaxWindowCells];
+  const SweepPeak peak =
+      Sweep(pulse, grid, in, ring0, ring_z, [](int, double, double, const Phasor&) {});
+  if (peak.node < 0) return {};
+  double value = 0.0;
+  const double range = RefinePeak(peak, origin + peak.node * h, h, reach, value);
+  return {ReportedRange(pulse, range, hard_range_m), kPi * value};
+}
+
+// A single homogeneous layer [s0, s1] of α in clear air, the commonest
+// general profile (a smoke box or bank the ray crosses or ends in): with
+// e = min(s1, R0) and depth ℓ = e - s0, the maximum depends on (α, s0, ℓ)
+// alone, and is tabulated as ln J = ln(P_max s0² / β) (J tends to a
+// constant as α -> 0 and to a function of ℓ and α beyond; s0² takes the
+// 1/r² out) and the reported range less s0, on axes log-spaced in α, s0
+// and ℓ, interpolated trilinearly. Beyond ℓ = L it is constant: the free
+// maximum of a layer lies within L of its start (past s0 + L the whole
+// window is medium that only thins, so P falls), and cutting the layer
+// behind it changes nothing. The entries come from EvaluateGeneral. Sizes
+// from the measured error against Reference (lidar_medium_return_test):
+// 40 x 40 x 64 gave 2.7e-3 (the table reads low where ln J is concave in
+// ln α), 56 x 56 x 96 1.2e-3, these 6e-4 (524k entries, 4 MB, built in
+// 0.2 s). Above 5 1/m the general path's 0.2 m pieces err by 0.1-0.2 % near
+// the sensor and the table would add its own, so denser layers are
+// integrated.
+constexpr double kLayerAlphaMin = 1e-4, kLayerAlphaMax = 5.0;  // 1/m
+constexpr double kLayerStartMin = 1.0, kLayerStartMax = 200.0;  // m: past the overlap ramp
+constexpr double kLayerDepthMin = 0.1;                          // m: thinner ones are one piece
+constexpr int kLayerRows = 128, kLayerStarts = 64, kLayerDepths = 64;
+
+struct LayerTable {
+  struct Entry {
+    float ln_j;      // ln(P_max s0² / β)
+    float offset_m;  // reported range - s0, m
+  };
+  double u0 = 0.0, du = 0.0;  // ln α
+  double v0 = 0.0, dv = 0.0;  // ln s0
+  double w0 = 0.0, dw = 0.0;  // ln ℓ, up to ln L
+  std::vector<Entry> entries;  // [(row * kLayerStarts + start) * kLayerDepths + depth]
+};
+
+LayerTable BuildLayerTable(const Pulse& pulse, const Grid& grid) {
+  LayerTable t;
+  t.u0 = std::log(kLayerAlphaMin);
+  t.du = (std::log(kLayerAlphaMax) - t.u0) / (kLayerRows - 1);
+  t.v0 = std::log(kLayerStartMin);
+  t.dv = (std::log(kLayerStartMax) - t.v0) / (kLayerStarts - 1);
+  t.w0 = std::log(kLayerDepthMin);
+  t.dw = (std::log(pulse.length_m) - t.w0) / (kLayerDepths - 1);
+  t.entries.resize(static_cast<std::size_t>(kLayerRows) * kLayerStarts * kLayerDepths);
+  std::vector<AlphaSegment> layer(1);
+  std::size_t at = 0;
+  for (int i = 0; i < kLayerRows; ++i) {
+    const double alpha = std::exp(t.u0 + i * t.du);
+    const double beta = pulse.beta_per_alpha * alpha;
+    for (int j = 0; j < kLayerStarts; ++j) {
+      const double s0 = std::exp(t.v0 + j * t.dv);
+      for (int k = 0; k < kLayerDepths; ++k, ++at) {
+        const double end = s0 + std::exp(t.w0 + k * t.dw);
+        layer[0] = {s0, end, alpha};
+        const SoftReturn soft = EvaluateGeneral(pulse, grid, layer, end);
+        t.entries[at] = {static_cast<float>(std::log(soft.strength / (kPi * beta)) + 2.0 * std::log(s0)),
+                         static_cast<float>(soft.range_m - s0)};
+      }
+    }
+  }
+  return t;
+}
+
+SoftReturn LookUpLayer(const LayerTable& t, double alpha, double beta, double s0, double depth,
+                       double hard_range_m) {
+  const auto cell = [](double x, int size, int& index) {
+    const double f = std::clamp(x, 0.0, size - 1.0);
+    index = std::min(static_cast<int>(f), size - 2);
+    return f - index;
+  };
+  int i = 0, j = 0, k = 0;
+  // The rays of a scan cross the same few volumes: the last α's logarithm
+  // is kept (keyed by value, so the bits are those of computing it afresh).
+  thread_local double last_alpha = -1.0, last_ln_alpha = 0.0;
+  if (alpha != last_alpha) {
+    last_alpha = alpha;
+    last_ln_alpha = std::log(alpha);
+  }
+  const double tu = cell((last_ln_alpha - t.u0) / t.du, kLayerRows, i);
+  const double tv = cell((std::log(s0) - t.v0) / t.dv, kLayerStarts, j);
+  const double tw = cell((std::log(depth) - t.w0) / t.dw, kLayerDepths, k);
+  double ln_j = 0.0, offset = 0.0;
+  for (int a = 0; a < 2; ++a) {
+    for (int b = 0; b < 2; ++b) {
+      const LayerTable::Entry* e =
+          &t.entries[(static_cast<std::size_t>(i + a) * kLayerStarts + static_cast<std::size_t>(j + b)) *
+                         kLayerDepths + static_cast<std::size_t>(k)];
+      const double weight = (a ? tu : 1.0 - tu) * (b ? tv : 1.0 - tv);
+      ln_j += weight * ((1.0 - tw) * e[0].ln_j + tw * e[1].ln_j);
+      offset += weight * ((1.0 - tw) * e[0].offset_m + tw * e[1].offset_m);
+    }
+  }
+  return {std::clamp(s0 + offset, 0.0, hard_range_m), kPi * beta / (s0 * s0) * std::exp(ln_j)};
+}
+
 }  // namespace
 
 // The homogeneous table. In a fog from the sensor the free response P(R)
@@ -831,6 +1022,9 @@ struct MediumReturnModel::Table {
     float range_m;  // R*(R0), m (unshifted)
   };
   std::vector<Cut> cut;  // [row * kTableColumns + column]
+  // The single layers' table, built on the first such ray.
+  mutable std::once_flag layer_once;
+  mutable LayerTable layers;
 };
 
 MediumReturnModel::MediumReturnModel(const MediumReturnParams& params) : params_(params) {
@@ -1054,98 +1248,17 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
     }
   }
 
-  // General profile: the running sums of Eq. (1) with the medium cut at R0,
-  // on a grid ending at R0 + L/2 (beyond it P only falls).
-  std::vector<AlphaSegment> scratch;
-  const std::vector<AlphaSegment>& segments = CleanSegments(segments_in, scratch);
-  // The segments starting before R0; the rest is hidden behind the target.
-  const int count = static_cast<int>(
-      std::partition_point(segments.begin(), segments.end(),
-                           [hard_range_m](const AlphaSegment& s) { return s.s0 < hard_range_m; }) -
-      segments.begin());
-  if (count == 0) return {};
-  const double r_start = std::max(pulse.overlap_start_m, segments.front().s0);
-  const double r_end = std::min(segments[static_cast<std::size_t>(count - 1)].s1, hard_range_m);
-  if (!(r_end > r_start)) return {};
-  const double depth_to_start = OpticalDepthTo(segments, r_start);
-  const double t2_start = depth_to_start == 0.0 ? 1.0 : std::exp(-2.0 * depth_to_start);
-  if (r_end - r_start <= 0.5 * pulse.length_m) {
-    // Compact: the closed form of IntegrateCompact, R* - a = (π - φ)/ω
-    // (mod L) taken in [L/2, e - a + L/2].
-    const CompactSums sums =
-        IntegrateCompact(pulse, segments.data(), count, r_start, r_end, t2_start, table.grid.step_m);
-    const double magnitude = std::sqrt(sums.phased.re * sums.phased.re + sums.phased.im * sums.phased.im);
-    const double value = 0.5 * (sums.mass + magnitude);
-    if (!(value > 0.0)) return {};
-    const double extent = r_end - r_start;
-    const double centre = 0.5 * (extent + pulse.length_m);
-    double offset = (kPi - std::atan2(sums.phased.im, sums.phased.re)) / pulse.omega;
-    offset += pulse.length_m * std::round((centre - offset) / pulse.length_m);
-    offset = std::clamp(offset, 0.5 * pulse.length_m, extent + 0.5 * pulse.length_m);
-    return {ReportedRange(pulse, r_start + offset, hard_range_m), kPi * value};
-  }
-  const Grid& grid = table.grid;
-  const double h = grid.step_m;
-  const int n = grid.cells_per_pulse;
-  if (r_end - r_start <= kPrefixMaxCells * h) {
-    // Moderate extent: P at the nodes from the prefix sums (PrefixSums),
-    // the best node refined by its neighbours' parabola (RefinePeak).
-    double prefix0[kPrefixMaxCells + 1];
-    Phasor prefixz[kPrefixMaxCells + 1];
-    const int cells =
-        PrefixSums(pulse, grid, segments.data(), count, r_start, r_end, t2_start, prefix0, prefixz);
-    const double upper = r_end + 0.5 * pulse.length_m;
-    const int nodes = static_cast<int>(std::ceil((upper - r_start) / h)) + 1;
-    // P does not fall before a + L/2 (every R - r in [0, L/2]), so the
-    // nodes from two before it on hold the maximum and its neighbours.
-    const int first = std::max(1, n / 2 - 2);
-    SweepPeak peak;
-    double previous = 0.0, previous2 = 0.0;
-    for (int j = first; j <= nodes; ++j) {
-      const int top = std::min(j, cells), bottom = std::max(j - n, 0);
-      const double w0 = prefix0[top] - prefix0[bottom];
-      const Phasor wz{prefixz[top].re - prefixz[bottom].re, prefixz[top].im - prefixz[bottom].im};
-      const Phasor& e = grid.phase[static_cast<std::size_t>(j % n)];  // e^{-iω j h}
-      const double value = 0.5 * (w0 - (e.re * wz.re + e.im * wz.im));
-      if (value > peak.value) {
-        peak = {j, value, previous, previous2, 0.0, false, false, 0.0};
-      } else if (peak.node == j - 1) {
-        peak.after = value;
-        peak.has_after = true;
-      }
-      previous2 = previous;
-      previous = value;
-    }
-    if (peak.node < 0) return {};
-    double value = 0.0;
-    const double range = RefinePeak(peak, r_start + peak.node * h, h, upper, value);
-    return {ReportedRange(pulse, range, hard_range_m), kPi * value};
-  }
-  // Nodes land on R0 + L/2, or on the end of the longest grid when that is
-  // beyond it.
-  const double reach = std::min(hard_range_m + 0.5 * pulse.length_m, r_start + kMaxCells * h);
-  const int cells = std::max(1, static_cast<int>(std::ceil((reach - r_start) / h)));
-  const double origin = reach - cells * h;
-  double beta_suffix_max[kMaxSuffixSegments];
-  const int suffix_count = std::min(count, kMaxSuffixSegments);
-  const double beta_max = BetaMax(pulse, segments.data(), count);
-  if (suffix_count > 0) {
-    double running = suffix_count < count ? beta_max : 0.0;
-    for (int k = suffix_count - 1; k >= 0; --k) {
-      running = std::max(running, pulse.beta_per_alpha * segments[static_cast<std::size_t>(k)].alpha);
-      beta_suffix_max[k] = running;
+  // A single layer in clear air: its own table (built on first use).
+  if (segments_in.size() == 1) {
+    const AlphaSegment& s = segments_in.front();
+    const double depth = std::min(s.s1, hard_range_m) - s.s0;
+    if (s.alpha >= kLayerAlphaMin && s.alpha <= kLayerAlphaMax && s.s0 >= kLayerStartMin &&
+        s.s0 <= kLayerStartMax && depth >= kLayerDepthMin) {
+      std::call_once(table.layer_once, [&table] { table.layers = BuildLayerTable(table.pulse, table.grid); });
+      return LookUpLayer(table.layers, s.alpha, pulse.beta_per_alpha * s.alpha, s.s0, depth, hard_range_m);
     }
   }
-  SweepInput in{segments.data(), count, hard_range_m, r_start, t2_start, origin, cells, r_end,
-                beta_max, beta_suffix_max, suffix_count};
-  double ring0[kMaxWindowCells];
-  Phasor ring_z[kMaxWindowCells];
-  const SweepPeak peak =
-      Sweep(pulse, grid, in, ring0, ring_z, [](int, double, double, const Phasor&) {});
-  if (peak.node < 0) return {};
-  double value = 0.0;
-  const double range = RefinePeak(peak, origin + peak.node * h, h, reach, value);
-  return {ReportedRange(pulse, range, hard_range_m), kPi * value};
+  return EvaluateGeneral(pulse, table.grid, segments_in, hard_range_m);
 }
 
 double MediumReturnModel::StrengthBound(const std::vector<AlphaSegment>& segments,

@@ -53,14 +53,17 @@ struct SoftReturn {
 
 class MediumReturnModel {
  public:
-  // Tabulates the homogeneous case over α and R0 (a few ms).
+  // Tabulates the homogeneous case over α and R0 (a few ms); the single
+  // layers' table waits for its first ray.
   explicit MediumReturnModel(const MediumReturnParams& params = {});
 
   // The soft return of a ray whose medium is `segments` (α at the LiDAR's
   // wavelength, ordered, from MediumState::Segments) and whose hard target
   // (or max range, when none) is at hard_range_m; medium beyond it is
   // ignored (the model's cut at R0). A medium that fills the
-  // ray from the sensor uniformly is read from the table (tens of ns). Any
+  // ray from the sensor uniformly is read from the table (tens of ns), and
+  // so is a single layer in clear air (α <= 5 1/m, starting 1-200 m out)
+  // from a second table, built on the first such ray (0.2 s, 4 MB). Any
   // other profile is integrated in pieces of at most L/30 ≈ 0.2 m with
   // closed-form piece integrals (no per-piece exp): a medium within L/2 of
   // its nearest part has its maximum in closed form; one up to 96 cells
