@@ -363,6 +363,35 @@ TEST(MediumTest, SegmentsClearTheOutputAndEmptyStateReturnsNothing) {
   EXPECT_TRUE(StateOf({Box({5, 0, 0}, {1, 1, 1}, 0.0)}).empty());
 }
 
+TEST(MediumTest, MayReachIsFalseOnlyWhereNoVolumesBoundingBoxReaches) {
+  // Box [4, 6] x [-1, 1] x [-1, 1], sphere of radius 1 about (0, 10, 0),
+  // cylinder r = 1, half height 2 about (0, -10, 0). Query boxes that
+  // overlap each bounding box by 1 cm, and ones 1 cm clear of all three.
+  const MediumState state = StateOf({Box({5, 0, 0}, {1, 1, 1}, 1.0), Sphere({0, 10, 0}, 1.0, 1.0),
+                                     Cylinder({0, -10, 0}, 1.0, 2.0, 1.0)});
+  const auto reach = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return state.MayReach(lo, hi);
+  };
+  EXPECT_TRUE(reach({0, -0.5, -0.5}, {4.01, 0.5, 0.5}));    // into the box's x face
+  EXPECT_FALSE(reach({0, -0.5, -0.5}, {3.99, 0.5, 0.5}));   // short of it
+  EXPECT_TRUE(reach({-0.5, 8.99, -0.5}, {0.5, 9.01, 0.5}));  // the sphere's bounding box
+  EXPECT_FALSE(reach({-0.5, 7.0, -0.5}, {0.5, 8.99, 0.5}));
+  EXPECT_TRUE(reach({-0.5, -9.5, 1.99}, {0.5, -9.4, 3.0}));  // the cylinder's cap
+  EXPECT_FALSE(reach({-0.5, -9.5, 2.01}, {0.5, -9.4, 3.0}));
+  // A box beside all three, and a box enclosing the whole scene.
+  EXPECT_FALSE(reach({-3, -3, -3}, {3, 3, 3}));
+  EXPECT_TRUE(reach({-20, -20, -20}, {20, 20, 20}));
+  // A volume that fills all space reaches everything; an empty state nothing.
+  MediumVolume fog = Box({0, 0, 0}, {1, 1, 1}, 0.1);
+  fog.shape = VolumeShape::kEverywhere;
+  EXPECT_TRUE(StateOf({fog}).MayReach({100, 100, 100}, {101, 101, 101}));
+  EXPECT_FALSE(MediumState().MayReach({-1e6, -1e6, -1e6}, {1e6, 1e6, 1e6}));
+  // Where MayReach says no, no ray inside the query box has a segment.
+  std::vector<AlphaSegment> segments;
+  state.Segments({0, 0, 0}, Eigen::Vector3d(0.6, 0.8, 0.0), 3.0, kLidarWavelengthNm, segments);
+  EXPECT_TRUE(segments.empty());
+}
+
 // -------------------------------------------------------------------- wavelength
 
 TEST(MediumTest, VisibilityIsLn20OverAlpha) {

@@ -398,6 +398,30 @@ void MediumState::Segments(const Eigen::Vector3d& origin_W, const Eigen::Vector3
   }
 }
 
+bool MediumState::MayReach(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
+  for (const Live& v : live_) {
+    Eigen::Vector3d half;
+    switch (v.shape) {
+      case VolumeShape::kBox:
+        half = v.half_extents_m;
+        break;
+      case VolumeShape::kSphere:
+        half.setConstant(v.radius_m);
+        break;
+      case VolumeShape::kCylinder:
+        half = {v.radius_m, v.radius_m, v.half_height_m};
+        break;
+      case VolumeShape::kEverywhere:
+        return true;
+    }
+    if (((v.center_W - half).array() <= hi_W.array()).all() &&
+        ((v.center_W + half).array() >= lo_W.array()).all()) {
+      return true;
+    }
+  }
+  return false;
+}
+
 double MediumState::AlphaAt(const Eigen::Vector3d& p_W, double wavelength_nm) const {
   double alpha = 0.0;
   for (const Live& v : live_) {

@@ -1,8 +1,8 @@
 #include "gauntlet/sensors/lidar.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <span>
 
@@ -32,6 +32,9 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // Rays are processed in fixed blocks (never split by thread count, so the
 // medium's instant and every draw are the same for any number of threads).
 constexpr int kBlockRays = 256;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// What a packet out of every volume's reach is shaded in.
+const MediumState kClearAir;
 static_assert(kBlockRays % kPacketRays == 0, "a block is whole packets");
 // Up to two returns per ray (dual mode).
 constexpr int kMaxReturns = 2;
@@ -501,13 +504,32 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
       }
       continue;
     }
+    // A packet whose rays' segments (origin to target, or to the maximum
+    // range) all lie in a box no volume reaches is shaded in clear air:
+    // its Segments would all be empty. The box is widened by 1 mm for the
+    // float directions' rounding.
+    const MediumState* air = &state;
+    if (!state.empty()) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInfinity), hi = -lo;
+      for (int j = 0; j < lanes; ++j) {
+        const float distance = packet.distance[j];
+        const double reach =
+            std::isfinite(distance) && distance <= config.max_range_m ? distance : config.max_range_m;
+        const Eigen::Vector3d end =
+            lane_origin_W[j] + reach * Eigen::Vector3d(packet.dir_x[j], packet.dir_y[j], packet.dir_z[j]);
+        lo = lo.cwiseMin(lane_origin_W[j]).cwiseMin(end);
+        hi = hi.cwiseMax(lane_origin_W[j]).cwiseMax(end);
+      }
+      constexpr double kSlack = 1e-3;  // m
+      if (!state.MayReach(lo.array() - kSlack, hi.array() + kSlack)) air = &kClearAir;
+    }
     for (int j = 0; j < lanes; ++j) {
       const CastRay cast{lane_origin_W[j],
                          {packet.dir_x[j], packet.dir_y[j], packet.dir_z[j]},
                          packet.distance[j],
                          packet.geom[j],
                          {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]}};
-      const RayResult result = Shade(first_id + j, rays[j], cast, state, blocked, buffers.segments);
+      const RayResult result = Shade(first_id + j, rays[j], cast, *air, blocked, buffers.segments);
       bool hard = false, soft = false, cover = false;
       for (int k = 0; k < result.count; ++k) {
         const Return& ret = result.returns[k];

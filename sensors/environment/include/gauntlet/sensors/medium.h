@@ -104,6 +104,12 @@ class MediumState {
   // α at a point, 1/m at the wavelength.
   double AlphaAt(const Eigen::Vector3d& p_W, double wavelength_nm) const;
 
+  // False when no volume can have α > 0 inside the axis-aligned box
+  // [lo, hi] (each volume's own bounding box misses it), so every ray
+  // segment within the box has no Segments: a cheap test for a bundle of
+  // rays. True is only a maybe.
+  bool MayReach(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const;
+
   // One volume as Medium::At froze it (public only so medium.cpp's helpers
   // can name it; a MediumState's volumes are not reachable from outside).
   struct Live {
