@@ -27,8 +27,10 @@
 #include "medium_return.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <numbers>
 #include <vector>
@@ -937,6 +939,26 @@ LayerTable BuildLayerTable(const Pulse& pulse, const Grid& grid) {
   return t;
 }
 
+// ln x for x > 0 finite, to about 1e-10 relative: the table coordinates
+// need far less, and libm's log costs a call. x = 2^e m with m in
+// [√½, √2), ln m = 2 atanh(u) = 2 (u + u³/3 + ... + u¹¹/11), u = (m - 1)/(m + 1),
+// |u| <= 0.172, so the next term is below 4e-11.
+double TableLog(double x) {
+  std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  int exponent = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;  // m in [1, 2)
+  double m = std::bit_cast<double>(bits);
+  if (m > std::numbers::sqrt2) {
+    m *= 0.5;
+    ++exponent;
+  }
+  const double u = (m - 1.0) / (m + 1.0);
+  const double u2 = u * u;
+  const double series =
+      u * (2.0 + u2 * (2.0 / 3.0 + u2 * (2.0 / 5.0 + u2 * (2.0 / 7.0 + u2 * (2.0 / 9.0 + u2 * (2.0 / 11.0))))));
+  return exponent * std::numbers::ln2 + series;
+}
+
 SoftReturn LookUpLayer(const LayerTable& t, double alpha, double beta, double s0, double depth,
                        double hard_range_m) {
   const auto cell = [](double x, int size, int& index) {
@@ -953,8 +975,8 @@ SoftReturn LookUpLayer(const LayerTable& t, double alpha, double beta, double s0
     last_ln_alpha = std::log(alpha);
   }
   const double tu = cell((last_ln_alpha - t.u0) / t.du, kLayerRows, i);
-  const double tv = cell((std::log(s0) - t.v0) / t.dv, kLayerStarts, j);
-  const double tw = cell((std::log(depth) - t.w0) / t.dw, kLayerDepths, k);
+  const double tv = cell((TableLog(s0) - t.v0) / t.dv, kLayerStarts, j);
+  const double tw = cell((TableLog(depth) - t.w0) / t.dw, kLayerDepths, k);
   double ln_j = 0.0, offset = 0.0;
   for (int a = 0; a < 2; ++a) {
     for (int b = 0; b < 2; ++b) {
