@@ -374,10 +374,9 @@ TEST(MediumReturnTest, CompactMediaHaveTheClosedFormMaximum) {
 
 TEST(MediumReturnTest, ModerateMediaMatchReferenceFromTheirPrefixSums) {
   // Beyond L/2 and up to 96 cells (19 m): P at the nodes from prefix sums,
-  // refined by a parabola, as the running sums do, so with their
-  // tolerances: measured over these 150 media 2.6e-4 and 4 mm (a flat
-  // maximum on a kink of P'', as RandomProfilesMatchReference explains),
-  // tolerances 2e-3 and 0.03 m.
+  // refined by a parabola, as the running sums do: measured over these 150
+  // media 2.6e-4 and 4 mm; tolerances those of RandomProfilesMatchReference,
+  // 2e-3 and 0.03 m (a flat maximum on a kink of P'' is loosely placed).
   const Worst worst = CompareOverExtents(0.5 * kPulseLength, 19.0, 150, 6);
   EXPECT_LT(worst.strength, kGeneralStrength);
   EXPECT_LT(worst.range_m, 0.03);
@@ -404,16 +403,17 @@ TEST(MediumReturnTest, LayerTableMatchesReference) {
   // A single layer in clear air is read from its table (α 1e-4 .. 5 1/m,
   // start 1 .. 200 m, depth 0.1 m .. L; deeper is the same as L), built
   // from the general path and interpolated trilinearly in ln α, ln s0 and
-  // ln ℓ. Over these 200 layers (α 0.005 .. 5 1/m, start 1 .. 41 m, depth
-  // 0.1 .. 20 m, the target at the layer's end or behind it) the error was
-  // 6.3e-4 in strength (the table reads low where ln J is concave) and 5.6
-  // mm in range (the general path's own, at flat maxima): the general
-  // path's tolerances, 2e-3 and 0.01 m.
+  // ln ℓ. Over these 300 layers (α 0.005 .. 5 1/m, start log-uniform in
+  // 1 .. 200 m, depth 0.1 .. 20 m, the target at the layer's end or behind
+  // it) the error was 6.7e-4 in strength (the table reads low where
+  // ln J is concave) and 9.6 mm in range (at the flat maxima of thin
+  // far layers, as the general path's own): tolerances 2e-3 and 0.03 m, as
+  // RandomProfilesMatchReference.
   std::mt19937 rng(11);
   const auto uniform = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
-  for (int trial = 0; trial < 200; ++trial) {
+  for (int trial = 0; trial < 300; ++trial) {
     const double alpha = 0.005 * std::pow(1000.0, uniform());
-    const double s0 = 1.0 + 40.0 * uniform() * uniform();
+    const double s0 = std::pow(200.0, uniform());
     const double depth = 0.1 * std::pow(200.0, uniform());
     const double r0 = uniform() < 0.5 ? s0 + depth : s0 + depth + 10.0 * uniform();
     const Segments layer{{s0, s0 + depth, alpha}};
@@ -421,7 +421,7 @@ TEST(MediumReturnTest, LayerTableMatchesReference) {
     const SoftReturn table = Model().Evaluate(layer, r0);
     EXPECT_NEAR(table.strength, reference.strength, kGeneralStrength * reference.strength)
         << "trial " << trial;
-    EXPECT_NEAR(table.range_m, reference.range_m, kGeneralRange) << "trial " << trial;
+    EXPECT_NEAR(table.range_m, reference.range_m, 0.03) << "trial " << trial;
   }
   // At the table's corners and past its last depth, against the same layer
   // split in two (the general path).
@@ -436,6 +436,25 @@ TEST(MediumReturnTest, LayerTableMatchesReference) {
         EXPECT_NEAR(table.range_m, general.range_m, kGeneralRange) << alpha << " " << s0 << " " << depth;
       }
     }
+  }
+}
+
+TEST(MediumReturnTest, LayerTableStartsWhereTheOverlapIsFull) {
+  // With the overlap ramp on [1.5, 3] m the layer table starts at 3 m (its
+  // entries assume ξ = 1 over the layer): a layer from 1.2 m takes the
+  // general path, and both agree with Reference (the general path's
+  // tolerances).
+  MediumReturnParams params;
+  params.overlap_start_m = 1.5;
+  params.overlap_full_m = 3.0;
+  const MediumReturnModel model(params);
+  for (const double s0 : {1.2, 2.0, 3.5, 20.0}) {
+    const Segments layer{{s0, s0 + 4.0, 0.3}};
+    const SoftReturn soft = model.Evaluate(layer, 40.0);
+    const SoftReturn reference = model.Reference(layer, 40.0);
+    ASSERT_GT(reference.strength, 0.0);
+    EXPECT_NEAR(soft.strength, reference.strength, kGeneralStrength * reference.strength) << s0;
+    EXPECT_NEAR(soft.range_m, reference.range_m, kGeneralRange) << s0;
   }
 }
 
@@ -463,6 +482,17 @@ TEST(MediumReturnTest, StrengthBoundHoldsAndIsTightForAThinSheet) {
     }
     const double bound = Model().StrengthBound(profile, r0, std::exp(-2.0 * tau));
     EXPECT_GE(bound, Model().Evaluate(profile, r0).strength) << "trial " << trial;
+  }
+  // Thin sheets far out, where the bound is tightest, and dense layers
+  // (up to 50 1/m, beyond the layer table) near the sensor.
+  for (const double at : {1.0, 3.0, 30.0, 120.0, 290.0}) {
+    for (const double alpha : {0.01, 1.0, 50.0}) {
+      for (const double thickness : {0.001, 0.05, 2.0}) {
+        const Segments layer{{at, at + thickness, alpha}};
+        const double bound = Model().StrengthBound(layer, 300.0, std::exp(-2.0 * alpha * thickness));
+        EXPECT_GE(bound, Model().Evaluate(layer, 300.0).strength) << at << " " << alpha << " " << thickness;
+      }
+    }
   }
   // A 1 cm sheet at 10 m of α = 1: strength π β (1 - e^{-0.02}) / (2α) /
   // 10.005² (ThinSheetReturnsItsIntegralAtItsOwnRange), the bound π β

@@ -386,10 +386,28 @@ TEST(MediumTest, MayReachIsFalseOnlyWhereNoVolumesBoundingBoxReaches) {
   fog.shape = VolumeShape::kEverywhere;
   EXPECT_TRUE(StateOf({fog}).MayReach({100, 100, 100}, {101, 101, 101}));
   EXPECT_FALSE(MediumState().MayReach({-1e6, -1e6, -1e6}, {1e6, 1e6, 1e6}));
-  // Where MayReach says no, no ray inside the query box has a segment.
+  // 2000 random rays through the scene: wherever MayReach says no for the
+  // box around a ray's segment, Segments finds no medium on it (and both
+  // answers occur).
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::vector<AlphaSegment> segments;
-  state.Segments({0, 0, 0}, Eigen::Vector3d(0.6, 0.8, 0.0), 3.0, kLidarWavelengthNm, segments);
-  EXPECT_TRUE(segments.empty());
+  int culled = 0, kept = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Eigen::Vector3d origin = 8.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    const Eigen::Vector3d dir = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+    const double length = 8.0 * (unit(rng) + 1.0);
+    const Eigen::Vector3d end = origin + length * dir;
+    state.Segments(origin, dir, length, kLidarWavelengthNm, segments);
+    if (state.MayReach(origin.cwiseMin(end), origin.cwiseMax(end))) {
+      ++kept;
+    } else {
+      ++culled;
+      EXPECT_TRUE(segments.empty()) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(culled, 100);
+  EXPECT_GT(kept, 100);
 }
 
 // -------------------------------------------------------------------- wavelength

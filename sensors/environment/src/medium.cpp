@@ -400,7 +400,7 @@ void MediumState::Segments(const Eigen::Vector3d& origin_W, const Eigen::Vector3
 
 bool MediumState::MayReach(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
   for (const Live& v : live_) {
-    Eigen::Vector3d half;
+    Eigen::Vector3d half = Eigen::Vector3d::Constant(kInfinity);  // reaches all, unless known
     switch (v.shape) {
       case VolumeShape::kBox:
         half = v.half_extents_m;

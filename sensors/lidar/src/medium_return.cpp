@@ -722,6 +722,8 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
   double piece_alpha = -1.0, piece_length = -1.0;
   int full_for = -1;  // the segment whose full-cell moments are loaded
   PieceMoments full{};
+  double m2_3 = 0.0;  // (3/2) A2, as in Sweep
+  Phasor z2_3{};
   double beta_full = 0.0;
   for (int j = 0; j < cells; ++j) {
     const double a = r_start + j * h;
@@ -734,16 +736,16 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
       // A full cell in one segment past the overlap ramp (as in Sweep).
       if (full_for != k) {
         full = FullCellMoments(pulse, grid, seg[k].alpha);
-        full.m2 *= 3.0;  // (3/2) A2
-        full.z2 = Scale(3.0, full.z2);
+        m2_3 = 3.0 * full.m2;
+        z2_3 = Scale(3.0, full.z2);
         beta_full = pulse.beta_per_alpha * seg[k].alpha;
         full_for = k;
       }
       const double inv_m = 1.0 / (a + 0.5 * h);
       const double wq = beta_full * t2 * inv_m * inv_m;
-      c0 = wq * (full.m0 - 2.0 * inv_m * (full.m1 - inv_m * full.m2));
-      const Phasor gz{full.z0.re - 2.0 * inv_m * (full.z1.re - inv_m * full.z2.re),
-                      full.z0.im - 2.0 * inv_m * (full.z1.im - inv_m * full.z2.im)};
+      c0 = wq * (full.m0 - 2.0 * inv_m * (full.m1 - inv_m * m2_3));
+      const Phasor gz{full.z0.re - 2.0 * inv_m * (full.z1.re - inv_m * z2_3.re),
+                      full.z0.im - 2.0 * inv_m * (full.z1.im - inv_m * z2_3.im)};
       cz = Scale(wq, Mul(cell_phase, gz));
       t2 *= full.decay;
     } else {
@@ -783,10 +785,10 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
 
 // The general path of Evaluate: any profile, by the closed form of a
 // compact medium, the prefix sums or the running sums.
-SoftReturn EvaluateGeneral(const Pulse& pulse, const Grid& grid_in,
+SoftReturn EvaluateGeneral(const Pulse& pulse, const Grid& grid,
                            const std::vector<AlphaSegment>& segments_in, double hard_range_m) {
-  // General profile: the running sums of Eq. (1) with the medium cut at R0,
-  // on a grid ending at R0 + L/2 (beyond it P only falls).
+  // The medium cut at R0; the maximum lies at R <= R0 + L/2 (beyond it P
+  // only falls).
   std::vector<AlphaSegment> scratch;
   const std::vector<AlphaSegment>& segments = CleanSegments(segments_in, scratch);
   // The segments starting before R0; the rest is hidden behind the target.
@@ -804,7 +806,7 @@ SoftReturn EvaluateGeneral(const Pulse& pulse, const Grid& grid_in,
     // Compact: the closed form of IntegrateCompact, R* - a = (π - φ)/ω
     // (mod L) taken in [L/2, e - a + L/2].
     const CompactSums sums =
-        IntegrateCompact(pulse, segments.data(), count, r_start, r_end, t2_start, grid_in.step_m);
+        IntegrateCompact(pulse, segments.data(), count, r_start, r_end, t2_start, grid.step_m);
     const double magnitude = std::sqrt(sums.phased.re * sums.phased.re + sums.phased.im * sums.phased.im);
     const double value = 0.5 * (sums.mass + magnitude);
     if (!(value > 0.0)) return {};
@@ -815,7 +817,6 @@ SoftReturn EvaluateGeneral(const Pulse& pulse, const Grid& grid_in,
     offset = std::clamp(offset, 0.5 * pulse.length_m, extent + 0.5 * pulse.length_m);
     return {ReportedRange(pulse, r_start + offset, hard_range_m), kPi * value};
   }
-  const Grid& grid = grid_in;
   const double h = grid.step_m;
   const int n = grid.cells_per_pulse;
   if (r_end - r_start <= kPrefixMaxCells * h) {
@@ -896,11 +897,13 @@ SoftReturn EvaluateGeneral(const Pulse& pulse, const Grid& grid_in,
 // the sensor and the table would add its own, so denser layers are
 // integrated.
 constexpr double kLayerAlphaMin = 1e-4, kLayerAlphaMax = 5.0;  // 1/m
-constexpr double kLayerStartMin = 1.0, kLayerStartMax = 200.0;  // m: past the overlap ramp
+constexpr double kLayerStartMin = 1.0, kLayerStartMax = 200.0;  // m (and past the overlap ramp)
 constexpr double kLayerDepthMin = 0.1;                          // m: thinner ones are one piece
 constexpr int kLayerRows = 128, kLayerStarts = 64, kLayerDepths = 64;
 
 struct LayerTable {
+  bool valid = false;     // every entry finite (and the axes non-empty)
+  double start_min = 0.0;  // m: kLayerStartMin, or full overlap if farther (ξ = 1 on every layer)
   struct Entry {
     float ln_j;      // ln(P_max s0² / β)
     float offset_m;  // reported range - s0, m
@@ -913,9 +916,11 @@ struct LayerTable {
 
 LayerTable BuildLayerTable(const Pulse& pulse, const Grid& grid) {
   LayerTable t;
+  t.start_min = std::max(kLayerStartMin, pulse.overlap_full_m);
+  if (!(pulse.length_m > 2.0 * kLayerDepthMin) || !(t.start_min < 0.5 * kLayerStartMax)) return t;
   t.u0 = std::log(kLayerAlphaMin);
   t.du = (std::log(kLayerAlphaMax) - t.u0) / (kLayerRows - 1);
-  t.v0 = std::log(kLayerStartMin);
+  t.v0 = std::log(t.start_min);
   t.dv = (std::log(kLayerStartMax) - t.v0) / (kLayerStarts - 1);
   t.w0 = std::log(kLayerDepthMin);
   t.dw = (std::log(pulse.length_m) - t.w0) / (kLayerDepths - 1);
@@ -936,10 +941,13 @@ LayerTable BuildLayerTable(const Pulse& pulse, const Grid& grid) {
       }
     }
   }
+  t.valid = std::all_of(t.entries.begin(), t.entries.end(), [](const LayerTable::Entry& e) {
+    return std::isfinite(e.ln_j) && std::isfinite(e.offset_m);
+  });
   return t;
 }
 
-// ln x for x > 0 finite, to about 1e-10 relative: the table coordinates
+// ln x for a normal x > 0, to about 1e-10 relative: the table coordinates
 // need far less, and libm's log costs a call. x = 2^e m with m in
 // [√½, √2), ln m = 2 atanh(u) = 2 (u + u³/3 + ... + u¹¹/11), u = (m - 1)/(m + 1),
 // |u| <= 0.172, so the next term is below 4e-11.
@@ -1277,7 +1285,9 @@ SoftReturn MediumReturnModel::Evaluate(const std::vector<AlphaSegment>& segments
     if (s.alpha >= kLayerAlphaMin && s.alpha <= kLayerAlphaMax && s.s0 >= kLayerStartMin &&
         s.s0 <= kLayerStartMax && depth >= kLayerDepthMin) {
       std::call_once(table.layer_once, [&table] { table.layers = BuildLayerTable(table.pulse, table.grid); });
-      return LookUpLayer(table.layers, s.alpha, pulse.beta_per_alpha * s.alpha, s.s0, depth, hard_range_m);
+      if (table.layers.valid && s.s0 >= table.layers.start_min) {
+        return LookUpLayer(table.layers, s.alpha, pulse.beta_per_alpha * s.alpha, s.s0, depth, hard_range_m);
+      }
     }
   }
   return EvaluateGeneral(pulse, table.grid, segments_in, hard_range_m);

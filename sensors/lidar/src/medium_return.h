@@ -70,7 +70,8 @@ class MediumReturnModel {
   // deep takes P at the nodes from prefix sums; a deeper one is swept with
   // running sums, stopping as soon as no later R can win (each a few
   // hundred ns). Segments with α <= 0 or s1 <= s0 are ignored. Thread-safe;
-  // no allocation unless such segments are present.
+  // no allocation unless such segments are present, besides the layer
+  // table's once.
   SoftReturn Evaluate(const std::vector<AlphaSegment>& segments, double hard_range_m) const;
 
   // An upper bound on Evaluate(segments, hard_range_m).strength that costs
@@ -87,7 +88,8 @@ class MediumReturnModel {
   // medium; and <= b α_max (1/r_first - 1/R0) (T² <= 1), the smaller for a
   // thin medium. It is tight for a thin sheet (max_R P -> its mass), and
   // carries a 1 % margin over Evaluate's error against the exact integral
-  // (at most 0.1 % on the table, 0.03 % on the general path).
+  // (at most 0.1 % on the fog table and 0.07 % on the layer table, 0.03 %
+  // on the general path below 5 1/m and 0.2 % above).
   double StrengthBound(const std::vector<AlphaSegment>& segments, double hard_range_m,
                        double two_way_transmittance) const;
 
