@@ -204,6 +204,26 @@ inline PieceIntegral IntegratePiece(const Pulse& pulse, double beta_t2, double m
           Scale(beta_t2, Mul(at, z))};
 }
 
+// A piece past the overlap ramp (ξ = 1) needs only A0, A1 and (3/2) A2:
+// with g = q = 1/m², g' = -2q/m and g'' = 6q/m² about the midpoint m,
+// g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - (3/2) A2 / m) / m].
+struct FarField {
+  double m0, m1, m2_3;
+  Phasor z0, z1, z2_3;
+};
+FarField FarFieldOf(const PieceMoments& m) {
+  return {m.m0, m.m1, 3.0 * m.m2, m.z0, m.z1, {3.0 * m.z2.re, 3.0 * m.z2.im}};
+}
+// IntegratePiece for such a piece about `mid`, β T²(x) = beta · t2.
+inline PieceIntegral FarFieldPiece(double beta, double t2, double mid, const FarField& f,
+                                   const Phasor& at) {
+  const double inv_m = 1.0 / mid;
+  const double wq = beta * t2 * inv_m * inv_m;
+  const Phasor gz{f.z0.re - 2.0 * inv_m * (f.z1.re - inv_m * f.z2_3.re),
+                  f.z0.im - 2.0 * inv_m * (f.z1.im - inv_m * f.z2_3.im)};
+  return {wq * (f.m0 - 2.0 * inv_m * (f.m1 - inv_m * f.m2_3)), Scale(wq, Mul(at, gz))};
+}
+
 // n cells of step L / n per pulse length, and the phasors e^{-iω j h}.
 struct Grid {
   int cells_per_pulse = 0;
@@ -301,13 +321,12 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
   int k = 0;  // first segment not wholly behind the current position
   while (k < in.segment_count && end_of(k) <= in.r_start) ++k;
   // β of segment `cached`, and the moments of a full cell of segment
-  // `full_for` (m2 = A2/2 and z2 also times 3, i.e. (3/2) A2, for the
-  // far-field form below), loaded when a full cell first needs them.
+  // `full_for` (also in the far-field form), loaded when a full cell first
+  // needs them.
   int cached = -1, full_for = -1;
   double beta = 0.0;
   PieceMoments full{};
-  double m2_3 = 0.0;
-  Phasor z2_3{};
+  FarField far{};
   const auto load = [&](int index) {
     cached = index;
     beta = pulse.beta_per_alpha * seg[index].alpha;
@@ -316,8 +335,7 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
     if (cached != index) load(index);
     full_for = index;
     full = FullCellMoments(pulse, grid, seg[index].alpha);
-    m2_3 = 3.0 * full.m2;
-    z2_3 = {3.0 * full.z2.re, 3.0 * full.z2.im};
+    far = FarFieldOf(full);
   };
   // The last cut piece's moments, reused when α and length repeat (the
   // equal pieces on the overlap ramp).
@@ -368,16 +386,11 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
     double c0 = 0.0;
     Phasor cz{};
     if (seg[k].s0 <= a && b <= end_of(k) && a >= pulse.overlap_full_m && a >= in.r_start) {
-      // A full cell in one segment past the overlap ramp (nearly all of
-      // them): g = q, g' = -2q/m, g'' = 6q/m², so
-      // g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - (3/2) A2 / m) / m].
+      // A full cell in one segment past the overlap ramp (nearly all of them).
       if (full_for != k) load_full(k);
-      const double inv_m = 1.0 / (a + 0.5 * h);
-      const double wq = beta * t2 * inv_m * inv_m;
-      c0 = wq * (full.m0 - 2.0 * inv_m * (full.m1 - inv_m * m2_3));
-      const Phasor gz{full.z0.re - 2.0 * inv_m * (full.z1.re - inv_m * z2_3.re),
-                      full.z0.im - 2.0 * inv_m * (full.z1.im - inv_m * z2_3.im)};
-      cz = Scale(wq, Mul(phase[slot], gz));
+      const PieceIntegral part = FarFieldPiece(beta, t2, a + 0.5 * h, far, phase[slot]);
+      c0 = part.mass;
+      cz = part.phased;
       t2 *= full.decay;
     } else if (seg[k].s0 <= a && b <= end_of(k) && a >= in.r_start &&
                b <= pulse.overlap_full_m && h <= kRampPieceMax) {
@@ -675,19 +688,12 @@ CompactSums IntegrateCompact(const Pulse& pulse, const AlphaSegment* seg, int co
           at = Mul(at, moments.turn);
         }
       } else {
-        // ξ = 1: g = q, g' = -2q/m, g'' = 6q/m², so
-        // g A0 + g' A1 + ½ g'' A2 = q [A0 - 2 (A1 - (3/2) A2 / m) / m], as in Sweep.
-        const double m2_3 = 3.0 * moments.m2;
-        const Phasor z2_3{3.0 * moments.z2.re, 3.0 * moments.z2.im};
+        const FarField far = FarFieldOf(moments);
         for (int i = 0; i < pieces; ++i) {
-          const double inv_m = 1.0 / (x + (i + 0.5) * d);
-          const double wq = beta * t2 * inv_m * inv_m;
-          sums.mass += wq * (moments.m0 - 2.0 * inv_m * (moments.m1 - inv_m * m2_3));
-          const Phasor gz{moments.z0.re - 2.0 * inv_m * (moments.z1.re - inv_m * z2_3.re),
-                          moments.z0.im - 2.0 * inv_m * (moments.z1.im - inv_m * z2_3.im)};
-          const Phasor part = Mul(at, gz);
-          sums.phased.re += wq * part.re;
-          sums.phased.im += wq * part.im;
+          const PieceIntegral part = FarFieldPiece(beta, t2, x + (i + 0.5) * d, far, at);
+          sums.mass += part.mass;
+          sums.phased.re += part.phased.re;
+          sums.phased.im += part.phased.im;
           t2 *= moments.decay;
           at = Mul(at, moments.turn);
         }
@@ -722,8 +728,7 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
   double piece_alpha = -1.0, piece_length = -1.0;
   int full_for = -1;  // the segment whose full-cell moments are loaded
   PieceMoments full{};
-  double m2_3 = 0.0;  // (3/2) A2, as in Sweep
-  Phasor z2_3{};
+  FarField far{};
   double beta_full = 0.0;
   for (int j = 0; j < cells; ++j) {
     const double a = r_start + j * h;
@@ -736,17 +741,13 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
       // A full cell in one segment past the overlap ramp (as in Sweep).
       if (full_for != k) {
         full = FullCellMoments(pulse, grid, seg[k].alpha);
-        m2_3 = 3.0 * full.m2;
-        z2_3 = Scale(3.0, full.z2);
+        far = FarFieldOf(full);
         beta_full = pulse.beta_per_alpha * seg[k].alpha;
         full_for = k;
       }
-      const double inv_m = 1.0 / (a + 0.5 * h);
-      const double wq = beta_full * t2 * inv_m * inv_m;
-      c0 = wq * (full.m0 - 2.0 * inv_m * (full.m1 - inv_m * m2_3));
-      const Phasor gz{full.z0.re - 2.0 * inv_m * (full.z1.re - inv_m * z2_3.re),
-                      full.z0.im - 2.0 * inv_m * (full.z1.im - inv_m * z2_3.im)};
-      cz = Scale(wq, Mul(cell_phase, gz));
+      const PieceIntegral part = FarFieldPiece(beta_full, t2, a + 0.5 * h, far, cell_phase);
+      c0 = part.mass;
+      cz = part.phased;
       t2 *= full.decay;
     } else {
       // Cut by segment edges, the overlap knee or e: piece by piece.
