@@ -263,6 +263,50 @@ Grid MakeGrid(const Pulse& pulse, int cells_per_pulse) {
   return grid;
 }
 
+// The last cut piece's moments, reused when α and length repeat (the
+// equal pieces on the overlap ramp).
+struct PieceCache {
+  PieceMoments moments{};
+  double alpha = -1.0;
+  double length = -1.0;
+};
+
+// Adds the pieces of [x, b) to a cell's integrals c0, cz: cut at segment
+// edges (segments end at medium_end at the latest) and at the overlap knee,
+// at most kRampPieceMax long on the ramp, clear gaps only turning the
+// phasor `at` (e^{-iω(x - origin)}). k advances past the segments behind x;
+// t2 carries T² from piece to piece.
+void IntegrateCutCell(const Pulse& pulse, const AlphaSegment* seg, int count, double medium_end,
+                      double x, double b, Phasor at, int& k, double& t2, PieceCache& cache,
+                      double& c0, Phasor& cz) {
+  const auto end_of = [&](int index) { return std::min(seg[index].s1, medium_end); };
+  while (x < b) {
+    while (k < count && end_of(k) <= x) ++k;
+    if (k == count || seg[k].s0 >= b) break;  // clear to the cell's end
+    if (seg[k].s0 > x) {
+      // A clear gap: T² unchanged, the phasor turns.
+      at = Mul(at, Turn(pulse.omega * (seg[k].s0 - x)));
+      x = seg[k].s0;
+    }
+    double end = std::min(b, end_of(k));
+    if (x < pulse.overlap_full_m) end = std::min({end, pulse.overlap_full_m, x + kRampPieceMax});
+    const double d = end - x;
+    if (seg[k].alpha != cache.alpha || std::abs(d - cache.length) > 1e-12 * d) {
+      cache.moments = MomentsOf(seg[k].alpha, pulse.omega, d);
+      cache.alpha = seg[k].alpha;
+      cache.length = d;
+    }
+    const PieceIntegral part =
+        IntegratePiece(pulse, pulse.beta_per_alpha * seg[k].alpha * t2, 0.5 * (x + end), cache.moments, at);
+    c0 += part.mass;
+    cz.re += part.phased.re;
+    cz.im += part.phased.im;
+    t2 *= cache.moments.decay;
+    at = Mul(at, cache.moments.turn);
+    x = end;
+  }
+}
+
 // The strongest grid node of a sweep and its neighbours, or a maximum found
 // between nodes in closed form (exact: no refinement).
 struct SweepPeak {
@@ -320,35 +364,19 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
   const auto end_of = [&](int index) { return std::min(seg[index].s1, in.medium_end); };
   int k = 0;  // first segment not wholly behind the current position
   while (k < in.segment_count && end_of(k) <= in.r_start) ++k;
-  // β of segment `cached`, and the moments of a full cell of segment
-  // `full_for` (also in the far-field form), loaded when a full cell first
-  // needs them.
-  int cached = -1, full_for = -1;
+  // β and the moments of a full cell of segment `full_for` (also in the
+  // far-field form), loaded when a full cell first needs them.
+  int full_for = -1;
   double beta = 0.0;
   PieceMoments full{};
   FarField far{};
-  const auto load = [&](int index) {
-    cached = index;
-    beta = pulse.beta_per_alpha * seg[index].alpha;
-  };
   const auto load_full = [&](int index) {
-    if (cached != index) load(index);
     full_for = index;
+    beta = pulse.beta_per_alpha * seg[index].alpha;
     full = FullCellMoments(pulse, grid, seg[index].alpha);
     far = FarFieldOf(full);
   };
-  // The last cut piece's moments, reused when α and length repeat (the
-  // equal pieces on the overlap ramp).
-  PieceMoments piece{};
-  double piece_alpha = -1.0, piece_length = -1.0;
-  // Adds a piece about the midpoint m to the cell's integrals.
-  const auto integrate = [&](double m, const PieceMoments& moments, const Phasor& at, double t2,
-                             double& c0, Phasor& cz) {
-    const PieceIntegral part = IntegratePiece(pulse, beta * t2, m, moments, at);
-    c0 += part.mass;
-    cz.re += part.phased.re;
-    cz.im += part.phased.im;
-  };
+  PieceCache cut_piece;
 
   double t2 = in.t2_start;  // T² at the end of the last integrated piece
   double w0 = 0.0;          // Σ ∫ f over the window
@@ -396,38 +424,16 @@ SweepPeak Sweep(const Pulse& pulse, const Grid& grid, const SweepInput& in, doub
                b <= pulse.overlap_full_m && h <= kRampPieceMax) {
       // A full cell on the overlap ramp.
       if (full_for != k) load_full(k);
-      integrate(a + 0.5 * h, full, phase[slot], t2, c0, cz);
+      const PieceIntegral part = IntegratePiece(pulse, beta * t2, a + 0.5 * h, full, phase[slot]);
+      c0 = part.mass;
+      cz = part.phased;
       t2 *= full.decay;
     } else {
-      // A cell cut by segment edges, the overlap knee or the start; the
-      // phasor at x is carried from piece to piece.
-      double x = std::max(a, in.r_start);
+      // A cell cut by segment edges, the overlap knee or the start.
+      const double x = std::max(a, in.r_start);
       Phasor at = phase[slot];
       if (x > a) at = Mul(at, Turn(pulse.omega * (x - a)));
-      while (x < b) {
-        while (k < in.segment_count && end_of(k) <= x) ++k;
-        if (k == in.segment_count || seg[k].s0 >= b) break;  // clear to the cell's end
-        if (seg[k].s0 > x) {
-          // A clear gap: T² unchanged, the phasor turns.
-          at = Mul(at, Turn(pulse.omega * (seg[k].s0 - x)));
-          x = seg[k].s0;
-        }
-        double end = std::min(b, end_of(k));
-        if (x < pulse.overlap_full_m) {
-          end = std::min({end, pulse.overlap_full_m, x + kRampPieceMax});
-        }
-        if (cached != k) load(k);
-        const double d = end - x;
-        if (seg[k].alpha != piece_alpha || std::abs(d - piece_length) > 1e-12 * d) {
-          piece = MomentsOf(seg[k].alpha, pulse.omega, d);
-          piece_alpha = seg[k].alpha;
-          piece_length = d;
-        }
-        integrate(0.5 * (x + end), piece, at, t2, c0, cz);
-        t2 *= piece.decay;
-        at = Mul(at, piece.turn);
-        x = end;
-      }
+      IntegrateCutCell(pulse, seg, in.segment_count, in.medium_end, x, b, at, k, t2, cut_piece, c0, cz);
     }
 
     // Slide the window: drop cell j - n, add cell j.
@@ -724,8 +730,7 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
   double t2 = t2_start;
   int k = 0;
   while (k < count && std::min(seg[k].s1, r_end) <= r_start) ++k;
-  PieceMoments piece{};
-  double piece_alpha = -1.0, piece_length = -1.0;
+  PieceCache cut_piece;
   int full_for = -1;  // the segment whose full-cell moments are loaded
   PieceMoments full{};
   FarField far{};
@@ -750,33 +755,8 @@ int PrefixSums(const Pulse& pulse, const Grid& grid, const AlphaSegment* seg, in
       cz = part.phased;
       t2 *= full.decay;
     } else {
-      // Cut by segment edges, the overlap knee or e: piece by piece.
-      double x = a;
-      Phasor at = cell_phase;
-      while (x < b) {
-        while (k < count && std::min(seg[k].s1, r_end) <= x) ++k;
-        if (k == count || seg[k].s0 >= b) break;  // clear to the cell's end
-        if (seg[k].s0 > x) {
-          at = Mul(at, Turn(pulse.omega * (seg[k].s0 - x)));
-          x = seg[k].s0;
-        }
-        double end = std::min(b, std::min(seg[k].s1, r_end));
-        if (x < pulse.overlap_full_m) end = std::min({end, pulse.overlap_full_m, x + kRampPieceMax});
-        const double d = end - x;
-        if (seg[k].alpha != piece_alpha || std::abs(d - piece_length) > 1e-12 * d) {
-          piece = MomentsOf(seg[k].alpha, pulse.omega, d);
-          piece_alpha = seg[k].alpha;
-          piece_length = d;
-        }
-        const PieceIntegral part =
-            IntegratePiece(pulse, pulse.beta_per_alpha * seg[k].alpha * t2, 0.5 * (x + end), piece, at);
-        c0 += part.mass;
-        cz.re += part.phased.re;
-        cz.im += part.phased.im;
-        t2 *= piece.decay;
-        at = Mul(at, piece.turn);
-        x = end;
-      }
+      // Cut by segment edges, the overlap knee or e.
+      IntegrateCutCell(pulse, seg, count, r_end, a, b, cell_phase, k, t2, cut_piece, c0, cz);
     }
     prefix0[j + 1] = prefix0[j] + c0;
     prefixz[j + 1] = {prefixz[j].re + cz.re, prefixz[j].im + cz.im};
