@@ -510,6 +510,78 @@ TEST(LidarTest, OutputDoesNotDependOnThreads) {
   EXPECT_FALSE(SamePoints(a.scan, other.Scan(3, 0, motion, medium, {}).scan));
 }
 
+// The strongest and last modes report, ray by ray, what the dual mode
+// reports: the stronger of its two returns, and its hard one (or its only
+// one). Every ray draws the same noise in every mode, so the points agree to
+// the bit. This also holds the sensor to its shortcuts: it integrates a
+// medium's echo only where a bound says it could be detected, or (strongest
+// mode) could beat the hard return, or (last mode) there is no hard return.
+// A smoke box by one wall (a single layer) and a dense sphere partly inside
+// it (several segments) give both kinds of ray: ones whose echo wins and
+// ones whose echo is reported only in the dual mode.
+TEST(LidarTest, StrongestAndLastModesPickFromTheDualReturns) {
+  MediumVolume box;
+  box.name = "smoke";
+  box.shape = VolumeShape::kBox;
+  box.center_W = {3.0, 0.0, 1.5};
+  box.half_extents_m = {1.5, 2.5, 1.5};
+  box.alpha_550_per_m = 0.4;
+  box.to = FromSeconds(100.0);
+  MediumVolume ball = box;
+  ball.name = "plume";
+  ball.shape = VolumeShape::kSphere;
+  ball.center_W = {-2.0, -1.0, 1.5};
+  ball.radius_m = 1.2;
+  ball.alpha_550_per_m = 2.0;
+  const Medium medium({box, ball});
+  const auto motion = Motion(PeriodFromRate(10.0), kCentre);
+  const auto scan = [&](ReturnMode mode) {
+    LidarConfig config = LidarPreset("os1_64");
+    config.return_mode = mode;
+    Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 4, 2);
+    return lidar.Scan(0, 0, motion, medium, {});
+  };
+  const LabeledScan dual = scan(ReturnMode::kDual);
+  const LabeledScan strongest = scan(ReturnMode::kStrongest);
+  const LabeledScan last = scan(ReturnMode::kLast);
+  // A ray's returns are consecutive points with the same ring and time.
+  const auto rays_of = [](const LabeledScan& s) {
+    std::vector<std::pair<std::pair<std::uint16_t, float>, std::vector<std::size_t>>> rays;
+    for (std::size_t i = 0; i < s.scan.points.size(); ++i) {
+      const auto key = std::make_pair(s.scan.points[i].ring, s.scan.points[i].t);
+      if (rays.empty() || rays.back().first != key) rays.push_back({key, {}});
+      rays.back().second.push_back(i);
+    }
+    return rays;
+  };
+  const auto same = [](const LabeledScan& a, std::size_t i, const LabeledScan& b, std::size_t j) {
+    const LidarPoint &p = a.scan.points[i], &q = b.scan.points[j];
+    return p.x == q.x && p.y == q.y && p.z == q.z && p.intensity == q.intensity && a.labels[i] == b.labels[j];
+  };
+  const auto dual_rays = rays_of(dual), strongest_rays = rays_of(strongest), last_rays = rays_of(last);
+  ASSERT_EQ(strongest_rays.size(), dual_rays.size());
+  ASSERT_EQ(last_rays.size(), dual_rays.size());
+  int echo_wins = 0, echo_only_in_dual = 0;
+  for (std::size_t r = 0; r < dual_rays.size(); ++r) {
+    const auto& [key, both] = dual_rays[r];
+    ASSERT_EQ(strongest_rays[r].first, key);
+    ASSERT_EQ(last_rays[r].first, key);
+    ASSERT_EQ(strongest_rays[r].second.size(), 1u);
+    ASSERT_EQ(last_rays[r].second.size(), 1u);
+    // Dual: the stronger first.
+    EXPECT_TRUE(same(strongest, strongest_rays[r].second[0], dual, both[0])) << "ray " << r;
+    std::size_t hard_or_only = both[0];
+    for (const std::size_t i : both) {
+      if (dual.labels[i] == ReturnLabel::kHardTarget) hard_or_only = i;
+    }
+    EXPECT_TRUE(same(last, last_rays[r].second[0], dual, hard_or_only)) << "ray " << r;
+    echo_wins += dual.labels[both[0]] == ReturnLabel::kMedium;
+    echo_only_in_dual += both.size() == 2 && dual.labels[both[1]] == ReturnLabel::kMedium;
+  }
+  EXPECT_GT(echo_wins, 200);
+  EXPECT_GT(echo_only_in_dual, 200);
+}
+
 // The rosette stays inside its 38.4° cone and does not repeat from one scan
 // to the next.
 TEST(LidarTest, RosetteCoversItsConeWithoutRepeating) {
