@@ -14,6 +14,8 @@
 #include "gauntlet/core/error.h"
 #include "gauntlet/core/log.h"
 #include "gauntlet/estimator/estimator.h"
+#include "gauntlet/harness/dataset.h"
+#include "gauntlet/harness/imu_training.h"
 #include "gauntlet/harness/runner.h"
 #include "gauntlet/harness/scenario_loader.h"
 #include "gauntlet/reports/junit.h"
@@ -136,6 +138,37 @@ int main(int argc, char** argv) {
   replay->add_option("--estimator", estimator_types, "estimator type (repeatable); default: the run's");
   replay->add_option("--out", out_dir, "output folder (default: RUN_DIR/replay)");
 
+  std::string dataset_file, dataset_dir, weights_path = "assets/models/learned_imu/shared.pt";
+  auto* dataset = app.add_subcommand("dataset", "generate the learned inertial odometry's data from a dataset file");
+  dataset->add_option("dataset_file", dataset_file, "dataset file (gauntlet_dataset: 1)")->required();
+  dataset->add_option("--out", out_dir, "output folder")->required();
+  dataset->add_option("--threads", threads, "seeds run in parallel")->capture_default_str();
+  dataset->add_flag("--no-progress", no_progress, "no progress output");
+
+  std::vector<std::string> platforms;
+  estimator::learned_imu::TrainOptions train_options;
+  estimator::learned_imu::NetworkConfig network_config;
+  int train_threads = 2;
+  auto* train = app.add_subcommand("train-imu", "train the learned inertial odometry on a generated dataset");
+  train->add_option("dataset_dir", dataset_dir, "a folder written by `gauntlet dataset`")->required();
+  train->add_option("--out", weights_path, "weights file; the model card is written next to it (.json)")
+      ->capture_default_str();
+  train->add_option("--platform", platforms, "train on this platform only (repeatable; default: all, shared model)");
+  train->add_option("--steps", train_options.steps, "optimiser steps")->capture_default_str();
+  train->add_option("--mse-steps", train_options.mse_steps, "steps on the MSE loss before the NLL")
+      ->capture_default_str();
+  train->add_option("--batch", train_options.batch, "items per step")->capture_default_str();
+  train->add_option("--lr", train_options.learning_rate, "Adam learning rate")->capture_default_str();
+  train->add_option("--seed", train_options.seed, "item draws and augmentation")->capture_default_str();
+  train->add_option("--init-seed", network_config.seed, "initial weights")->capture_default_str();
+  train->add_option("--channels", network_config.channels, "backbone width C")->capture_default_str();
+  train->add_option("--hidden", network_config.hidden, "LSTM hidden size H")->capture_default_str();
+  train->add_option("--validate-every", train_options.validate_every, "steps between validations")
+      ->capture_default_str();
+  train->add_option("--yaw-range", train_options.yaw_range_deg, "random yaw augmentation, ± degrees (0: off)")
+      ->capture_default_str();
+  train->add_option("--threads", train_threads, "torch intra-op threads")->capture_default_str();
+
   auto* list = app.add_subcommand("list", "show worlds, zones, routes, platforms, presets, estimators, degradations");
 
   CLI11_PARSE(app, argc, argv);
@@ -181,6 +214,32 @@ int main(int argc, char** argv) {
       PrintAssertions(report);
       std::cout << "reports: " << fs::absolute(options.out_dir).string() << "/report.html\n";
       return report.passed() ? kExitPass : kExitAssertion;
+    }
+    if (dataset->parsed()) {
+      const harness::DatasetSpec spec = harness::LoadDatasetSpec(dataset_file, catalog);
+      const auto manifest = harness::GenerateDataset(spec, catalog, out_dir, options);
+      std::cout << "dataset " << spec.name << ": " << manifest["sequences"].size() << " sequences, generator hash "
+                << manifest["generator_hash"].get<std::string>() << "\n"
+                << "written: " << fs::absolute(out_dir).string() << "/dataset.json\n";
+      return kExitPass;
+    }
+    if (train->parsed()) {
+      harness::ImuTrainingRequest request;
+      request.dataset_dir = dataset_dir;
+      request.weights_path = weights_path;
+      request.platforms = platforms;
+      request.network = network_config;
+      train_options.threads = std::max(1, train_threads);
+      request.options = train_options;
+      std::string command = "gauntlet";
+      for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+      request.command = command;
+      const auto card = harness::TrainImuModel(request);
+      std::cout << "trained in " << card["training"]["wall_s"].get<double>() << " s; validation MSE "
+                << card["validation"]["initial_mse"].get<double>() << " -> " << card["validation"]["best_mse"].get<double>()
+                << " (m/s)^2 at step " << card["validation"]["best_step"].get<int>() << "\n"
+                << "weights: " << weights_path << "\ncard: " << harness::ModelCardPath(weights_path).string() << "\n";
+      return kExitPass;
     }
     if (suite->parsed()) {
       const auto files = ScenarioFiles(paths);

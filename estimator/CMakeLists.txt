@@ -10,5 +10,18 @@ gauntlet_library(gauntlet_estimator_lidar ${CMAKE_CURRENT_SOURCE_DIR}/lidar PUBL
 find_package(Ceres CONFIG REQUIRED)
 target_link_libraries(gauntlet_estimator_lidar PRIVATE Ceres::ceres)
 
+
+# The learned inertial odometry: libtorch is PRIVATE to this library and no
+# torch type appears in a header under learned_imu/include.
+find_package(Torch REQUIRED)
+# Its estimator (`learned_imu`) implements the interface of estimator/include.
+gauntlet_library(gauntlet_estimator_learned_imu ${CMAKE_CURRENT_SOURCE_DIR}/learned_imu
+                 PUBLIC gauntlet_core gauntlet_estimator_imu PRIVATE ${TORCH_LIBRARIES})
+target_include_directories(gauntlet_estimator_learned_imu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+separate_arguments(torch_flags UNIX_COMMAND "${TORCH_CXX_FLAGS}")
+target_compile_options(gauntlet_estimator_learned_imu PRIVATE ${torch_flags})
+
+# The estimator interface, the factory and the baselines.
 gauntlet_library(gauntlet_estimator ${CMAKE_CURRENT_SOURCE_DIR}
-                 PUBLIC gauntlet_core gauntlet_estimator_imu gauntlet_estimator_lidar)
+                 PUBLIC gauntlet_core gauntlet_estimator_imu gauntlet_estimator_lidar
+                 PRIVATE gauntlet_estimator_learned_imu)

@@ -3,6 +3,7 @@
 #include "gauntlet/core/error.h"
 #include "gauntlet/estimator/estimator.h"
 #include "gauntlet/estimator/imu_dead_reckoning.h"
+#include "gauntlet/estimator/learned_inertial_odometry.h"
 #include "gauntlet/estimator/lidar_inertial_odometry.h"
 
 namespace gauntlet::estimator {
@@ -19,6 +20,10 @@ const std::vector<EstimatorType>& EstimatorTypes() {
        "the same LiDAR-inertial odometry with every adaptation off: unit residual weights, "
        "no direction priors, no obscurant filter, fixed scale",
        LioParamSpecs(false), true},
+      {"learned_imu",
+       "the learned inertial odometry alone: gyro attitude, network velocity per 1 s window (Super Odometry "
+       "level 4, no exteroception)",
+       LearnedImuParamSpecs()},
   };
   return types;
 }
@@ -48,6 +53,9 @@ std::unique_ptr<Estimator> CreateEstimator(const std::string& type, const std::s
     for (const ParamSpec& spec : LioParamSpecs(adaptive)) filled[spec.name] = spec.default_value;
     for (const auto& [key, value] : params) filled[key] = value;
     return std::make_unique<LidarInertialOdometry>(name, LioParamsFrom(filled, adaptive), context);
+  }
+  if (type == "learned_imu") {
+    return std::make_unique<LearnedInertialOdometry>(name, LearnedImuParamsFrom(params), context);
   }
   throw InputError("estimator type = " + type + ": unknown estimator type; valid: " +
                    EstimatorTypeList());

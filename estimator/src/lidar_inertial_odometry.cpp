@@ -557,6 +557,8 @@ StateEstimate LidarInertialOdometry::Estimate() const {
   const Matrix15d P = preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
   const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
   e.covariance = J * P * J.transpose();
+  e.b_g_I = bias_gyro_;
+  e.b_a_I = bias_accel_;
   e.status = EstimatorStatus::kOk;
   return e;
 }

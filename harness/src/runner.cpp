@@ -91,6 +91,7 @@ estimator::EstimatorContext MakeContext(const Scenario& scenario, const sim::Sim
                         lidar.max_range_m, lidar.range_noise_m});
   }
   const Pose X_BI = sim.X_BI();
+  c.platform = scenario.platform;
   c.X_BI = X_BI;
   c.gyro_noise_density = imu.noise.gyro_noise_density;
   c.gyro_random_walk = imu.noise.gyro_random_walk;
@@ -141,7 +142,8 @@ json ContextJson(const estimator::EstimatorContext& c) {
                       {"max_range_m", l.max_range_m},
                       {"range_noise_m", l.range_noise_m}});
   }
-  return {{"X_BI", PoseJson(c.X_BI)},
+  return {{"platform", c.platform},
+          {"X_BI", PoseJson(c.X_BI)},
           {"lidars", lidars},
           {"X_WB0", PoseJson(c.X_WB0)},
           {"v_WB0_W", {c.v_WB0_W.x(), c.v_WB0_W.y(), c.v_WB0_W.z()}},
@@ -162,6 +164,7 @@ json ContextJson(const estimator::EstimatorContext& c) {
 
 estimator::EstimatorContext ContextFromJson(const json& j) {
   estimator::EstimatorContext c;
+  c.platform = j.value("platform", "");  // absent in recordings made before it was recorded
   c.X_BI = PoseFromJson(j.at("X_BI"));
   c.X_WB0 = PoseFromJson(j.at("X_WB0"));
   const auto& v = j.at("v_WB0_W");
@@ -935,6 +938,53 @@ Catalog BuildCatalog() {
   return catalog;
 }
 
+// Runs every seed of `scenario`, options.threads at a time, each into its
+// own SeedRun (recorded scans under staging/<seed> when staging is set).
+// Throws InputError or RunError naming the first seed that failed.
+std::vector<SeedRun> RunSeeds(const Scenario& scenario, const RunOptions& options, const fs::path& staging) {
+  std::vector<SeedRun> runs(static_cast<std::size_t>(scenario.seeds));
+  std::atomic<std::int64_t> done{0};
+  const auto steps_per_seed = static_cast<std::int64_t>(std::llround(scenario.duration_s * scenario.physics_rate_hz));
+  WithProgress(options.progress, scenario.name, steps_per_seed * scenario.seeds, done, [&] {
+    // Seeds are independent: each has its own model, data and random streams,
+    // so the thread count changes nothing but the wall time.
+    std::atomic<int> next{0};
+    std::mutex error_mutex;
+    std::string first_error;
+    bool input_error = false;
+    const int threads = std::clamp(options.threads, 1, scenario.seeds);
+    // The cores the seeds leave idle go to the LiDARs' ray casting.
+    const int sensor_threads =
+        std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) {
+      pool.emplace_back([&] {
+        for (int i = next++; i < scenario.seeds; i = next++) {
+          try {
+            const std::uint64_t seed = scenario.seed + static_cast<std::uint64_t>(i);
+            runs[static_cast<std::size_t>(i)] = RunSeed(
+                scenario, seed, &done, staging.empty() ? fs::path() : staging / std::to_string(seed), sensor_threads,
+                SeedObserver(options, seed));
+          } catch (const std::exception& e) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            if (first_error.empty()) {
+              first_error = "seed " + std::to_string(scenario.seed + static_cast<std::uint64_t>(i)) + ": " + e.what();
+              // Bad input found while building a seed (an unknown mount site)
+              // stays bad input.
+              input_error = dynamic_cast<const InputError*>(&e) != nullptr;
+            }
+            next = scenario.seeds;
+          }
+        }
+      });
+    }
+    for (auto& t : pool) t.join();
+    if (input_error) throw InputError(scenario.name + ": " + first_error);
+    if (!first_error.empty()) throw RunError(scenario.name + ": " + first_error);
+  });
+  return runs;
+}
+
 reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalog*/,
                                const RunOptions& options) {
   // Sensor metrics describe the whole recorded stream, of no estimator.
@@ -997,8 +1047,6 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
     }
   }
   const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<SeedRun> runs(static_cast<std::size_t>(scenario.seeds));
-  std::atomic<std::int64_t> done{0};
   // Recorded scans are written while the run goes (they do not fit in
   // memory) into a staging folder, moved into place with the other outputs,
   // and removed when the run fails.
@@ -1015,46 +1063,43 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
       if (!path.empty()) fs::remove_all(path, ignored);
     }
   } guard{staging};
-  const auto steps_per_seed = static_cast<std::int64_t>(std::llround(scenario.duration_s * scenario.physics_rate_hz));
-  WithProgress(options.progress, scenario.name, steps_per_seed * scenario.seeds, done, [&] {
-    // Seeds are independent: each has its own model, data and random streams,
-    // so the thread count changes nothing but the wall time.
-    std::atomic<int> next{0};
-    std::mutex error_mutex;
-    std::string first_error;
-    bool input_error = false;
-    const int threads = std::clamp(options.threads, 1, scenario.seeds);
-    // The cores the seeds leave idle go to the LiDARs' ray casting.
-    const int sensor_threads =
-        std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads);
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) {
-      pool.emplace_back([&] {
-        for (int i = next++; i < scenario.seeds; i = next++) {
-          try {
-            const std::uint64_t seed = scenario.seed + static_cast<std::uint64_t>(i);
-            runs[static_cast<std::size_t>(i)] = RunSeed(
-                scenario, seed, &done, staging.empty() ? fs::path() : staging / std::to_string(seed), sensor_threads,
-                SeedObserver(options, seed));
-          } catch (const std::exception& e) {
-            std::lock_guard<std::mutex> lock(error_mutex);
-            if (first_error.empty()) {
-              first_error = "seed " + std::to_string(scenario.seed + static_cast<std::uint64_t>(i)) + ": " + e.what();
-              // Bad input found while building a seed (an unknown mount site)
-              // stays bad input.
-              input_error = dynamic_cast<const InputError*>(&e) != nullptr;
-            }
-            next = scenario.seeds;
-          }
-        }
-      });
-    }
-    for (auto& t : pool) t.join();
-    if (input_error) throw InputError(scenario.name + ": " + first_error);
-    if (!first_error.empty()) throw RunError(scenario.name + ": " + first_error);
-  });
+  std::vector<SeedRun> runs = RunSeeds(scenario, options, staging);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return Evaluate(scenario, runs, options, wall_s);
+}
+
+std::vector<estimator::learned_imu::ImuSequence> RunImuSequences(const Scenario& scenario,
+                                                                 const RunOptions& options) {
+  namespace li = estimator::learned_imu;
+  if (std::abs(scenario.sensors.imu.rate_hz - li::kSampleRateHz) > 1e-9) {
+    throw InputError(scenario.file + ": sensors.imu.rate_hz = " + FormatNumber(scenario.sensors.imu.rate_hz) +
+                     ": the learned inertial odometry's data must be sampled at " + FormatNumber(li::kSampleRateHz) +
+                     " Hz");
+  }
+  std::vector<SeedRun> runs = RunSeeds(scenario, options, fs::path());
+  std::vector<li::ImuSequence> out;
+  for (const SeedRun& run : runs) {
+    li::ImuSequence seq;
+    seq.name = scenario.name + "/" + std::to_string(run.seed);
+    seq.platform = scenario.platform;
+    seq.X_BI = run.context.X_BI;
+    const Trajectory& estimate = run.estimates.front();
+    seq.samples.reserve(run.imu.size());
+    for (std::size_t j = 0; j < run.imu.size(); ++j) {
+      li::SequenceSample s;
+      s.t = run.imu[j].t;
+      s.w_I = run.imu[j].w_I;
+      s.a_I = run.imu[j].a_I;
+      s.q_WB_est = Eigen::Quaterniond(estimate[j].X_WB.rotation());
+      s.b_g_I = estimate[j].b_g_I;
+      s.b_a_I = estimate[j].b_a_I;
+      s.p_WB = run.truth[j].X_WB.translation();
+      s.q_WB = Eigen::Quaterniond(run.truth[j].X_WB.rotation());
+      seq.samples.push_back(s);
+    }
+    out.push_back(std::move(seq));
+  }
+  return out;
 }
 
 estimator::EstimatorContext ReadEstimatorContext(const std::filesystem::path& path) {

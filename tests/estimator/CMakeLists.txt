@@ -19,3 +19,7 @@ target_include_directories(estimator_scan_registration_test PRIVATE
                            ${CMAKE_SOURCE_DIR}/estimator/lidar/src)
 gauntlet_test(estimator_lidar_preprocess_test SOURCES lidar_preprocess_test.cpp
               LIBS gauntlet_estimator_lidar)
+# The learned inertial odometry's data, network and adapters (libtorch stays
+# inside the library; the test sees only its headers).
+gauntlet_test(estimator_learned_imu_test SOURCES learned_imu_test.cpp
+              LIBS gauntlet_estimator_learned_imu)

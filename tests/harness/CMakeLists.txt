@@ -44,3 +44,11 @@ if(TARGET gauntlet_harness)
     SOURCES alignment_reference_test.cpp
     LIBS gauntlet_harness)
 endif()
+
+# The learned inertial odometry's data from the run loop, dataset files and
+# their generator hash, and a tiny model trained on harness data.
+if(TARGET gauntlet_harness)
+  gauntlet_test(harness_learned_imu_data_test
+    SOURCES learned_imu_data_test.cpp
+    LIBS gauntlet_harness)
+endif()

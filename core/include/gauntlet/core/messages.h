@@ -64,6 +64,10 @@ struct StateEstimate {
   // Covariance of the pose error in the 6-axis order [x y z roll pitch yaw],
   // body frame (right perturbation X_WB Exp(δ)), m² and rad².
   std::optional<Matrix6d> covariance;
+  // The IMU biases the estimator subtracts, IMU frame (zero for an
+  // estimator that assumes none).
+  Eigen::Vector3d b_g_I = Eigen::Vector3d::Zero();  // rad/s
+  Eigen::Vector3d b_a_I = Eigen::Vector3d::Zero();  // m/s²
   EstimatorStatus status = EstimatorStatus::kNotInitialized;
 };
 

@@ -32,6 +32,7 @@ struct LidarCalibration {
 
 // What a robot knows before it moves: its calibration and its start state.
 struct EstimatorContext {
+  std::string platform;          // the robot's type (ugv, quadrotor, ...): a learned model's head
   Pose X_BI = Pose::Identity();  // IMU in body (extrinsic calibration)
   // Continuous-time IMU noise densities from the sensor's datasheet.
   double gyro_noise_density = 0.0;   // rad/s/√Hz

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gauntlet/core/time.h"
+#include "gauntlet/estimator/learned_imu/imu_sequence.h"
 #include "gauntlet/harness/catalog.h"
 #include "gauntlet/harness/scenario.h"
 #include "gauntlet/reports/run_report.h"
@@ -56,6 +57,15 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& catalog,
 reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
                              const std::vector<std::string>& estimator_types,
                              const RunOptions& options);
+
+// The learned inertial odometry's data from `scenario` (`gauntlet
+// dataset`): for every seed, each measured IMU sample with the attitude and
+// biases the scenario's first estimator reported at that sample (the
+// network's view of gravity and bias, never the truth) and the true body
+// pose. The scenario's IMU must run at 200 Hz (InputError otherwise); a
+// seed that cannot complete throws RunError, as RunScenario.
+std::vector<estimator::learned_imu::ImuSequence> RunImuSequences(const Scenario& scenario,
+                                                                 const RunOptions& options);
 
 // What a recorded run told its estimators (sensors/context.json written by
 // `run --record`). Throws InputError naming the file when it cannot be read

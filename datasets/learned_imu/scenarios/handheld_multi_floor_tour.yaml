@@ -1,0 +1,17 @@
+gauntlet: 1
+name: handheld_multi_floor_tour
+description: >
+  Learned inertial odometry data (train): the handheld in multi_floor, the stair tour.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 120
+world: multi_floor
+platform: handheld
+route: tour
+sensors:
+  imu: {preset: mti630, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}

@@ -1,0 +1,17 @@
+gauntlet: 1
+name: handheld_office_loop
+description: >
+  Learned inertial odometry data (train): the handheld in office, the office loop.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 180
+world: office
+platform: handheld
+route: loop
+sensors:
+  imu: {preset: d435i, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}

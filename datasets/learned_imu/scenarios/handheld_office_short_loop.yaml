@@ -1,0 +1,17 @@
+gauntlet: 1
+name: handheld_office_short_loop
+description: >
+  Learned inertial odometry data (validation): the handheld in office, the short loop.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 90
+world: office
+platform: handheld
+route: short_loop
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}

@@ -1,0 +1,17 @@
+gauntlet: 1
+name: quadrotor_open_field_loop
+description: >
+  Learned inertial odometry data (train): the quadrotor in open_field, the open-field rectangle at 2.5 m/s.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 120
+world: open_field
+platform: quadrotor
+route: loop
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}

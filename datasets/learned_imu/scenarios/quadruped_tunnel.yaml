@@ -1,0 +1,17 @@
+gauntlet: 1
+name: quadruped_tunnel
+description: >
+  Learned inertial odometry data (train): the quadruped in tunnel, through the tunnel.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 150
+world: tunnel
+platform: quadruped
+route: through
+sensors:
+  imu: {preset: mti630, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}

@@ -1,0 +1,17 @@
+gauntlet: 1
+name: ugv_corridor_stop_and_go_test
+description: >
+  Learned inertial odometry data (test): the ugv in long_corridor, held out: stop-and-go at 1.2 m/s, a 3 s stop every 8 m.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 120
+world: long_corridor
+platform: ugv
+route: {type: stop_and_go, start: [2, 0, 0], length_m: 300, speed_mps: 1.2, stop_every_m: 8, stop_s: 3}
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}

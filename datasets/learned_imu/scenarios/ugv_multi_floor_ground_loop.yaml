@@ -1,0 +1,17 @@
+gauntlet: 1
+name: ugv_multi_floor_ground_loop
+description: >
+  Learned inertial odometry data (validation): the ugv in multi_floor, the ground-floor loop.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 90
+world: multi_floor
+platform: ugv
+route: ground_loop
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}

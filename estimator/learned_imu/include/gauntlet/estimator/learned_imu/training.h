@@ -1,0 +1,105 @@
+// Training, evaluation and online adaptation of the InertialNetwork.
+//
+// A training item is M consecutive windows of one sequence from a random
+// start sample, run through the LSTM from a zero state (truncated BPTT over
+// M = 10 windows, as the paper's "LSTM time steps"). Augmentation per item:
+// a random yaw about the body z axis applied to inputs and labels alike (as
+// if the body frame were mounted rotated about the vertical),
+// one uniform bias per channel for the whole item, and Gaussian white noise
+// per sample. Loss: the mean squared velocity error first, then after
+// `mse_steps` the Gaussian negative log-likelihood of DESIGN §4,
+//   ½ (v − v̂)ᵀ Σ⁻¹ (v − v̂) + ½ ln|Σ|,  Σ = diag(exp(log_var)),
+// averaged over windows. Adam optimiser.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "gauntlet/estimator/learned_imu/imu_sequence.h"
+#include "gauntlet/estimator/learned_imu/inertial_network.h"
+
+namespace gauntlet::estimator::learned_imu {
+
+struct TrainOptions {
+  int steps = 2000;             // optimiser steps
+  int batch = 32;               // items per step
+  int sequence_windows = 10;    // M, windows per item
+  double learning_rate = 1e-3;  // Adam
+  int mse_steps = 1000;         // steps on the MSE loss before the NLL
+  TrainableSet trainable = TrainableSet::kAll;
+  // Augmentation (zero disables each).
+  double yaw_range_deg = 180.0;  // yaw uniform in ±range (180: any heading, the paper's)
+  double gyro_noise = 0.005;    // rad/s, 1σ per sample
+  double accel_noise = 0.05;    // m/s², 1σ per sample
+  double gyro_bias = 0.005;     // rad/s, half-width of the uniform bias
+  double accel_bias = 0.05;     // m/s², half-width of the uniform bias
+  std::uint64_t seed = 1;       // item draws and augmentation
+  int threads = 1;              // torch intra-op threads
+  int validate_every = 100;     // steps between validations (and the last step)
+  // Called after each validation: step, training loss (mean since the last
+  // call), validation MSE.
+  std::function<void(int step, double train_loss, double val_mse)> on_validation;
+};
+
+struct TrainResult {
+  std::vector<int> steps;            // steps at which validation ran
+  std::vector<double> train_loss;    // mean training loss since the previous validation
+  std::vector<double> val_mse;       // validation velocity MSE, (m/s)²
+  double initial_val_mse = 0.0;      // before the first step
+  double best_val_mse = 0.0;
+  int best_step = 0;                 // the weights kept are those of the best validation
+  double wall_s = 0.0;
+};
+
+// Trains `network` on `train` and keeps the weights of the best validation
+// MSE on `validation` (the paper's "best validation loss" model selection).
+// Every sequence must be at least M + 1 windows long; throws InputError
+// naming a shorter one, or a platform without a head.
+TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& train,
+                  const std::vector<ImuSequence>& validation, const TrainOptions& options);
+
+// The validation MSE of `network` over `sequences`: every non-overlapping
+// run of M windows from sample 0, no augmentation, zero initial state. The
+// network's streaming state is left untouched.
+double ValidationMse(InertialNetwork& network, const std::vector<ImuSequence>& sequences,
+                     int sequence_windows, int threads = 1);
+
+// One window of a streamed sequence.
+struct WindowEstimate {
+  std::size_t first_sample = 0;  // index of the window's first sample
+  VelocityPrediction prediction;
+  Eigen::Vector3d label = Eigen::Vector3d::Zero();  // the true velocity (WindowVelocityLabel)
+};
+
+// Streams a whole sequence window by window from a reset state, as the
+// estimator does on line, and returns each window's prediction and label.
+std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSequence& sequence);
+
+// Online adaptation from windows the fusion has labelled: each item is one
+// window with the LSTM state it was streamed from, so a step costs one LSTM
+// step per item. Adam on the set's trainable parameters (TrainableSet::kLora
+// after AddLora, or kAll for full fine-tuning, the comparison).
+class OnlineAdapter {
+ public:
+  OnlineAdapter(InertialNetwork& network, TrainableSet set, double learning_rate,
+                std::size_t capacity = 256);
+  ~OnlineAdapter();
+  OnlineAdapter(const OnlineAdapter&) = delete;
+  OnlineAdapter& operator=(const OnlineAdapter&) = delete;
+
+  // Records the window the network just streamed (its input and the state it
+  // started from, captured by the last Step()) with its label, keeping the
+  // most recent `capacity` windows.
+  void Record(const float* window, int head, const Eigen::Vector3d& label);
+  std::size_t size() const;
+  // One optimiser step on the NLL over the most recent `batch` windows;
+  // returns the loss before the step. Needs at least one recorded window.
+  double Step(int batch);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gauntlet::estimator::learned_imu

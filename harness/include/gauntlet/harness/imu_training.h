@@ -1,0 +1,39 @@
+// `gauntlet train-imu`: trains the learned inertial odometry on a generated
+// dataset and writes the weights with their model card, the record of what
+// the weights are: the dataset and its generator hash, the network, the
+// seeds and options, the command, the training time and the validation
+// figures. A card whose generator hash differs from the dataset file's
+// current one (DatasetGeneratorHash) marks the weights stale.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gauntlet/estimator/learned_imu/inertial_network.h"
+#include "gauntlet/estimator/learned_imu/training.h"
+#include "gauntlet/harness/dataset.h"
+
+namespace gauntlet::harness {
+
+struct ImuTrainingRequest {
+  std::filesystem::path dataset_dir;   // a generated dataset (GenerateDataset)
+  std::filesystem::path weights_path;  // where the weights go; the card is <weights>.json
+  // Platforms trained on (one head each); empty: every platform of the
+  // dataset's training split (the shared model).
+  std::vector<std::string> platforms;
+  estimator::learned_imu::NetworkConfig network;  // heads are filled from the platforms
+  estimator::learned_imu::TrainOptions options;
+  std::string command;  // the command line, for the card
+};
+
+// Trains, writes the weights and the card, and returns the card. Throws
+// InputError for a platform the dataset does not hold.
+nlohmann::json TrainImuModel(const ImuTrainingRequest& request);
+
+// The card's path for a weights file: the same path with ".json".
+std::filesystem::path ModelCardPath(const std::filesystem::path& weights_path);
+
+}  // namespace gauntlet::harness

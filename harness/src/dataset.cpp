@@ -1,0 +1,222 @@
+#include "gauntlet/harness/dataset.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "gauntlet/harness/scenario_loader.h"
+
+namespace gauntlet::harness {
+
+namespace fs = std::filesystem;
+namespace li = estimator::learned_imu;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr const char* kManifestSchema = "gauntlet.dataset/1";
+
+SourceLocation Where(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  if (m.is_null()) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+std::uint64_t Fnv1a(std::uint64_t h, const std::string& bytes) {
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string Hex(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A scenario's folder name in a dataset: its name.
+std::string SequenceFile(const Scenario& scenario, std::uint64_t seed) {
+  return scenario.name + "/" + std::to_string(seed) + ".csv";
+}
+
+}  // namespace
+
+DatasetSpec LoadDatasetSpec(const fs::path& path, const Catalog& catalog) {
+  const std::string file = path.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw InputError(file + ": cannot be read");
+  } catch (const YAML::Exception& e) {
+    throw InputError(FormatLocation({file, e.mark.line + 1, e.mark.column + 1}) + "invalid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(Where(file, root), "dataset", "", "must be a map of dataset fields");
+  DatasetSpec spec;
+  spec.file = file;
+  static const std::set<std::string> kKeys = {"gauntlet_dataset", "name", "description", "sequences"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (kKeys.count(key) == 0) {
+      throw InputError(Where(file, kv.first), key, "",
+                       "unknown key (valid: gauntlet_dataset, name, description, sequences)");
+    }
+  }
+  if (!root["gauntlet_dataset"] || root["gauntlet_dataset"].as<std::string>() != "1") {
+    throw InputError(Where(file, root["gauntlet_dataset"] ? root["gauntlet_dataset"] : root), "gauntlet_dataset",
+                     root["gauntlet_dataset"] ? root["gauntlet_dataset"].as<std::string>() : "",
+                     "must be 1 (the dataset schema)");
+  }
+  if (!root["name"] || !root["name"].IsScalar() || root["name"].as<std::string>().empty()) {
+    throw InputError(Where(file, root), "name", "", "a dataset needs a name");
+  }
+  spec.name = root["name"].as<std::string>();
+  if (root["description"]) spec.description = root["description"].as<std::string>();
+  const YAML::Node seqs = root["sequences"];
+  if (!seqs || !seqs.IsSequence() || seqs.size() == 0) {
+    throw InputError(Where(file, seqs ? seqs : root), "sequences", "", "must list at least one {scenario, split}");
+  }
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < seqs.size(); ++i) {
+    const YAML::Node e = seqs[i];
+    const std::string at = "sequences[" + std::to_string(i) + "]";
+    if (!e.IsMap()) throw InputError(Where(file, e), at, "", "must be a map {scenario, split}");
+    for (const auto& kv : e) {
+      const std::string key = kv.first.as<std::string>();
+      if (key != "scenario" && key != "split") {
+        throw InputError(Where(file, kv.first), at + "." + key, "", "unknown key (valid: scenario, split)");
+      }
+    }
+    DatasetEntry entry;
+    entry.where = Where(file, e);
+    if (!e["scenario"]) throw InputError(entry.where, at + ".scenario", "", "missing");
+    if (!e["split"]) throw InputError(entry.where, at + ".split", "", "missing");
+    entry.split = e["split"].as<std::string>();
+    if (entry.split != "train" && entry.split != "validation" && entry.split != "test") {
+      throw InputError(Where(file, e["split"]), at + ".split", entry.split, "must be train, validation or test");
+    }
+    entry.scenario_file = (path.parent_path() / e["scenario"].as<std::string>()).lexically_normal().string();
+    const Scenario scenario = LoadScenario(entry.scenario_file, catalog);
+    if (std::abs(scenario.sensors.imu.rate_hz - li::kSampleRateHz) > 1e-9) {
+      throw InputError(Where(file, e["scenario"]), at + ".scenario", entry.scenario_file,
+                       "its IMU runs at " + FormatNumber(scenario.sensors.imu.rate_hz) +
+                           " Hz; the learned inertial odometry's data must be sampled at 200 Hz");
+    }
+    if (!names.insert(scenario.name).second) {
+      throw InputError(Where(file, e["scenario"]), at + ".scenario", entry.scenario_file,
+                       "scenario name '" + scenario.name + "' is listed twice (sequences are stored by name)");
+    }
+    spec.entries.push_back(entry);
+  }
+  return spec;
+}
+
+std::string DatasetGeneratorHash(const DatasetSpec& spec, const Catalog& catalog) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  h = Fnv1a(h, kManifestSchema);
+  const fs::path probe_dir = fs::temp_directory_path() / ("gauntlet_probe_" + std::to_string(::getpid()));
+  fs::create_directories(probe_dir);
+  for (const DatasetEntry& entry : spec.entries) {
+    Scenario scenario = LoadScenario(entry.scenario_file, catalog);
+    h = Fnv1a(h, entry.split);
+    h = Fnv1a(h, ScenarioToJson(scenario).dump());
+    scenario.seeds = 1;
+    scenario.duration_s = std::min(scenario.duration_s, kProbeSeconds);
+    RunOptions options;
+    const auto sequences = RunImuSequences(scenario, options);
+    const fs::path csv = probe_dir / "probe.csv";
+    li::WriteSequenceCsv(csv, sequences.front());
+    h = Fnv1a(h, ReadAll(csv));
+  }
+  std::error_code ec;
+  fs::remove_all(probe_dir, ec);
+  return Hex(h);
+}
+
+json GenerateDataset(const DatasetSpec& spec, const Catalog& catalog, const fs::path& out, const RunOptions& options) {
+  const fs::path partial = fs::path(out.string() + ".partial");
+  std::error_code ec;
+  fs::remove_all(partial, ec);
+  fs::create_directories(partial);
+  json manifest;
+  manifest["schema"] = kManifestSchema;
+  manifest["name"] = spec.name;
+  manifest["description"] = spec.description;
+  manifest["dataset_file"] = spec.file;
+  manifest["generator_hash"] = DatasetGeneratorHash(spec, catalog);
+  manifest["sequences"] = json::array();
+  for (const DatasetEntry& entry : spec.entries) {
+    const Scenario scenario = LoadScenario(entry.scenario_file, catalog);
+    const auto sequences = RunImuSequences(scenario, options);
+    for (std::size_t s = 0; s < sequences.size(); ++s) {
+      const std::uint64_t seed = scenario.seed + s;
+      const std::string rel = SequenceFile(scenario, seed);
+      fs::create_directories((partial / rel).parent_path());
+      li::WriteSequenceCsv(partial / rel, sequences[s]);
+      manifest["sequences"].push_back({{"file", rel},
+                                       {"scenario", entry.scenario_file},
+                                       {"platform", scenario.platform},
+                                       {"world", scenario.world.name},
+                                       {"split", entry.split},
+                                       {"seed", seed},
+                                       {"samples", sequences[s].samples.size()},
+                                       {"duration_s", scenario.duration_s}});
+    }
+  }
+  {
+    std::ofstream m(partial / "dataset.json");
+    m << manifest.dump(2) << "\n";
+    if (!m) throw RunError((partial / "dataset.json").string() + ": write failed");
+  }
+  fs::remove_all(out, ec);
+  fs::create_directories(out.parent_path().empty() ? fs::path(".") : out.parent_path());
+  fs::rename(partial, out);
+  return manifest;
+}
+
+LoadedDataset ReadDataset(const fs::path& dir) {
+  const fs::path manifest_path = dir / "dataset.json";
+  std::ifstream in(manifest_path);
+  if (!in) throw InputError(manifest_path.string() + ": cannot be read (not a generated dataset?)");
+  json manifest;
+  try {
+    manifest = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(manifest_path.string() + ": " + e.what());
+  }
+  if (manifest.value("schema", "") != kManifestSchema) {
+    throw InputError(manifest_path.string() + ": schema must be " + std::string(kManifestSchema));
+  }
+  LoadedDataset data;
+  data.name = manifest.value("name", "");
+  data.generator_hash = manifest.value("generator_hash", "");
+  for (const auto& s : manifest.at("sequences")) {
+    li::ImuSequence seq = li::ReadSequenceCsv(dir / s.at("file").get<std::string>());
+    const std::string split = s.at("split").get<std::string>();
+    if (split == "train") {
+      data.train.push_back(std::move(seq));
+    } else if (split == "validation") {
+      data.validation.push_back(std::move(seq));
+    } else {
+      data.test.push_back(std::move(seq));
+    }
+  }
+  return data;
+}
+
+}  // namespace gauntlet::harness
