@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -169,6 +170,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   train->add_option("--threads", train_threads, "torch intra-op threads")->capture_default_str();
 
+  std::vector<std::string> eval_models, eval_splits;
+  std::string eval_out;
+  auto* eval_imu = app.add_subcommand("eval-imu", "compare learned inertial odometry models on a generated dataset");
+  eval_imu->add_option("dataset_dir", dataset_dir, "a folder written by `gauntlet dataset`")->required();
+  eval_imu->add_option("--model", eval_models, "LABEL=WEIGHTS (repeatable)")->required();
+  eval_imu->add_option("--split", eval_splits, "splits evaluated (repeatable; default validation and test)");
+  eval_imu->add_option("--out", eval_out, "also write the figures as JSON here");
+
   auto* list = app.add_subcommand("list", "show worlds, zones, routes, platforms, presets, estimators, degradations");
 
   CLI11_PARSE(app, argc, argv);
@@ -239,6 +248,26 @@ int main(int argc, char** argv) {
                 << card["validation"]["initial_mse"].get<double>() << " -> " << card["validation"]["best_mse"].get<double>()
                 << " (m/s)^2 at step " << card["validation"]["best_step"].get<int>() << "\n"
                 << "weights: " << weights_path << "\ncard: " << harness::ModelCardPath(weights_path).string() << "\n";
+      return kExitPass;
+    }
+    if (eval_imu->parsed()) {
+      harness::ImuEvaluationRequest request;
+      request.dataset_dir = dataset_dir;
+      for (const auto& m : eval_models) {
+        const auto eq = m.find('=');
+        if (eq == std::string::npos || eq == 0) throw InputError("--model " + m + ": must be LABEL=WEIGHTS");
+        request.models.emplace_back(m.substr(0, eq), m.substr(eq + 1));
+      }
+      if (!eval_splits.empty()) request.splits = eval_splits;
+      std::string table;
+      const auto figures = harness::EvaluateImuModels(request, &table);
+      std::cout << table;
+      if (!eval_out.empty()) {
+        std::ofstream out(eval_out);
+        out << figures.dump(2) << "\n";
+        if (!out) throw RunError(eval_out + ": write failed");
+        std::cout << "figures: " << fs::absolute(eval_out).string() << "\n";
+      }
       return kExitPass;
     }
     if (suite->parsed()) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <map>
 #include <set>
 
@@ -110,6 +112,72 @@ json TrainImuModel(const ImuTrainingRequest& request) {
   out << card.dump(2) << "\n";
   if (!out) throw RunError(ModelCardPath(request.weights_path).string() + ": write failed");
   return card;
+}
+
+json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) {
+  const LoadedDataset data = ReadDataset(request.dataset_dir);
+  std::vector<std::pair<std::string, li::InertialNetwork>> models;
+  for (const auto& [label, path] : request.models) models.emplace_back(label, li::InertialNetwork::Load(path));
+  li::SetComputeThreads(1);
+  std::map<std::string, std::vector<li::ImuSequence>> train_of;
+  for (const auto& s : data.train) train_of[s.platform].push_back(s);
+  std::vector<std::pair<std::string, const li::ImuSequence*>> sequences;
+  for (const std::string& split : request.splits) {
+    const auto& list = split == "train" ? data.train : split == "validation" ? data.validation : data.test;
+    if (split != "train" && split != "validation" && split != "test") {
+      throw InputError("eval-imu: split '" + split + "' must be train, validation or test");
+    }
+    for (const auto& s : list) sequences.emplace_back(split, &s);
+  }
+  const std::string kBaseline = "constant_velocity";
+  json out;
+  out["dataset"] = {{"name", data.name}, {"generator_hash", data.generator_hash}};
+  out["sequences"] = json::array();
+  std::vector<std::string> labels;
+  for (const auto& m : models) labels.push_back(m.first);
+  labels.push_back(kBaseline);
+  std::ostringstream t;
+  t << std::left << std::setw(40) << "sequence" << std::setw(11) << "platform" << std::right << std::setw(9)
+    << "dist m";
+  for (const auto& l : labels) t << std::setw(22) << (l + " ATE m/drift%");
+  t << "\n";
+  for (const auto& [split, seq] : sequences) {
+    json row = {{"sequence", seq->name}, {"platform", seq->platform}, {"split", split}};
+    json figures = json::object();
+    li::SequenceFigures any;
+    for (auto& [label, net] : models) {
+      const auto& heads = net.config().heads;
+      if (std::find(heads.begin(), heads.end(), seq->platform) == heads.end()) continue;
+      const li::SequenceFigures f = li::EvaluateSequence(net, *seq);
+      figures[label] = {{"ate_m", f.ate_m}, {"drift_pct", f.drift_pct}, {"velocity_rmse_mps", f.velocity_rmse_mps}};
+      any = f;
+    }
+    const auto train = train_of.find(seq->platform);
+    if (train != train_of.end()) {
+      const li::SequenceFigures f = li::EvaluateConstantVelocity(*seq, li::MeanWindowVelocity(train->second));
+      figures[kBaseline] = {{"ate_m", f.ate_m}, {"drift_pct", f.drift_pct}, {"velocity_rmse_mps", f.velocity_rmse_mps}};
+      any = f;
+    }
+    row["distance_m"] = any.distance_m;
+    row["duration_s"] = any.duration_s;
+    row["models"] = figures;
+    t << std::left << std::setw(40) << (seq->name + " (" + split + ")") << std::setw(11) << seq->platform << std::right
+      << std::setw(9) << std::fixed << std::setprecision(1) << any.distance_m;
+    for (const auto& l : labels) {
+      std::ostringstream cell;
+      if (figures.contains(l)) {
+        cell << std::fixed << std::setprecision(2) << figures[l]["ate_m"].get<double>() << " / " << std::setprecision(1)
+             << figures[l]["drift_pct"].get<double>();
+      } else {
+        cell << "-";
+      }
+      t << std::setw(22) << cell.str();
+    }
+    t << "\n";
+    out["sequences"].push_back(row);
+  }
+  if (table != nullptr) *table = t.str();
+  return out;
 }
 
 }  // namespace gauntlet::harness

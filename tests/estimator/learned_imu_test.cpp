@@ -300,5 +300,34 @@ TEST(InertialNetwork, LoadRejectsWhatIsNotANetwork) {
   std::filesystem::remove(path);
 }
 
+TEST(SequenceFigures, PerfectVelocitiesRetraceThePathAndABiasedOneDriftsByItsError) {
+  // Turning at 0.3 rad/s at 1.5 m/s for 4 windows: the labels integrated
+  // with the (true) attitude give back the true window ends.
+  const ImuSequence turn = ConstantTurn(4 * kWindowSamples + 1, {1.5, 0.0, 0.0}, 0.3);
+  std::vector<WindowEstimate> windows;
+  for (std::size_t a = 0; a + kWindowSamples < turn.samples.size(); a += kWindowSamples) {
+    WindowEstimate w;
+    w.first_sample = a;
+    w.label = WindowVelocityLabel(turn, a);
+    w.prediction.v_B = w.label;
+    windows.push_back(w);
+  }
+  const SequenceFigures f = FiguresOf(turn, windows);
+  EXPECT_EQ(f.windows, 4u);
+  EXPECT_NEAR(f.ate_m, 0.0, 1e-9);
+  EXPECT_NEAR(f.duration_s, 4.0, 1e-12);
+  // Chords of 1 s arcs of radius 5 m: 2 r sin(ωT/2) each.
+  EXPECT_NEAR(f.distance_m, 4 * 2 * 5.0 * std::sin(0.15), 1e-9);
+  // Straight at 1 m/s, predicted 1.1 m/s: the error grows 0.1 m per window,
+  // 0.4 m at the end of 4 windows, RMSE sqrt((0.01 + 0.04 + 0.09 + 0.16) / 4).
+  const ImuSequence straight = ConstantTurn(4 * kWindowSamples + 1, {1.0, 0.0, 0.0}, 0.0);
+  const SequenceFigures g = EvaluateConstantVelocity(straight, {1.1, 0.0, 0.0});
+  EXPECT_NEAR(g.end_error_m, 0.4, 1e-9);
+  EXPECT_NEAR(g.ate_m, std::sqrt(0.3 / 4), 1e-9);
+  EXPECT_NEAR(g.drift_pct, 10.0, 1e-7);
+  EXPECT_NEAR(g.velocity_rmse_mps, 0.1, 1e-9);
+  EXPECT_NEAR(MeanWindowVelocity({straight}).x(), 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace gauntlet::estimator::learned_imu

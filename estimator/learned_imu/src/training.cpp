@@ -265,6 +265,61 @@ std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSe
   return out;
 }
 
+SequenceFigures FiguresOf(const ImuSequence& sequence, const std::vector<WindowEstimate>& windows) {
+  SequenceFigures f;
+  f.sequence = sequence.name;
+  f.platform = sequence.platform;
+  f.windows = windows.size();
+  if (windows.empty()) return f;
+  Eigen::Vector3d p = sequence.samples[windows.front().first_sample].p_WB;
+  double sq_v = 0.0, sq_p = 0.0;
+  for (const WindowEstimate& w : windows) {
+    const SequenceSample& a = sequence.samples[w.first_sample];
+    const SequenceSample& b = sequence.samples[w.first_sample + kN];
+    const double T = ToSeconds(b.t - a.t);
+    p += a.q_WB_est.toRotationMatrix() * w.prediction.v_B * T;
+    sq_v += (w.prediction.v_B - w.label).squaredNorm();
+    const double e = (p - b.p_WB).norm();
+    sq_p += e * e;
+    f.distance_m += (b.p_WB - a.p_WB).norm();
+    f.duration_s += T;
+    f.end_error_m = e;
+  }
+  const auto n = static_cast<double>(windows.size());
+  f.velocity_rmse_mps = std::sqrt(sq_v / n);
+  f.ate_m = std::sqrt(sq_p / n);
+  f.drift_pct = f.distance_m > 0.0 ? 100.0 * f.end_error_m / f.distance_m : 0.0;
+  return f;
+}
+
+SequenceFigures EvaluateSequence(InertialNetwork& network, const ImuSequence& sequence) {
+  return FiguresOf(sequence, StreamSequence(network, sequence));
+}
+
+SequenceFigures EvaluateConstantVelocity(const ImuSequence& sequence, const Eigen::Vector3d& v_B) {
+  std::vector<WindowEstimate> windows;
+  for (std::size_t a = 0; a + kN < sequence.samples.size(); a += kN) {
+    WindowEstimate w;
+    w.first_sample = a;
+    w.prediction.v_B = v_B;
+    w.label = WindowVelocityLabel(sequence, a);
+    windows.push_back(w);
+  }
+  return FiguresOf(sequence, windows);
+}
+
+Eigen::Vector3d MeanWindowVelocity(const std::vector<ImuSequence>& sequences) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (const ImuSequence& s : sequences) {
+    for (std::size_t a = 0; a + kN < s.samples.size(); a += kN) {
+      sum += WindowVelocityLabel(s, a);
+      ++n;
+    }
+  }
+  return n == 0 ? sum : Eigen::Vector3d(sum / static_cast<double>(n));
+}
+
 // One recorded window for adaptation.
 struct AdaptItem {
   torch::Tensor window;  // (6, N)

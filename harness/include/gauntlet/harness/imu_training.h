@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -32,6 +33,23 @@ struct ImuTrainingRequest {
 // Trains, writes the weights and the card, and returns the card. Throws
 // InputError for a platform the dataset does not hold.
 nlohmann::json TrainImuModel(const ImuTrainingRequest& request);
+
+struct ImuEvaluationRequest {
+  std::filesystem::path dataset_dir;
+  // (label, weights) of each model compared; a model is evaluated on the
+  // sequences of the platforms it has heads for.
+  std::vector<std::pair<std::string, std::filesystem::path>> models;
+  std::vector<std::string> splits = {"validation", "test"};
+};
+
+// `gauntlet eval-imu`: every model, and the constant-velocity baseline (each
+// platform's mean training velocity), streamed over every sequence of the
+// chosen splits (learned_imu::EvaluateSequence). Returns the figures as JSON
+// ({"sequences": [{sequence, platform, split, distance_m, duration_s,
+// "models": {label: {ate_m, drift_pct, velocity_rmse_mps}}}]}) and the
+// table in `table`: one row per sequence, ATE and drift per model, as the
+// paper's learned-IMU table.
+nlohmann::json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table);
 
 // The card's path for a weights file: the same path with ".json".
 std::filesystem::path ModelCardPath(const std::filesystem::path& weights_path);

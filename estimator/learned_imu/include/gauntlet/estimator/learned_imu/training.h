@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "gauntlet/estimator/learned_imu/imu_sequence.h"
@@ -75,6 +76,36 @@ struct WindowEstimate {
 // Streams a whole sequence window by window from a reset state, as the
 // estimator does on line, and returns each window's prediction and label.
 std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSequence& sequence);
+
+// How well window velocities reproduce a sequence's path. The position is
+// integrated from the true start, window by window, with the attitude the
+// estimator reported at each window's start (as the learned_imu estimator
+// integrates):  p_{j+1} = p_j + R_WB,est(t_j) v̂_j (t_{j+1} − t_j).
+struct SequenceFigures {
+  std::string sequence, platform;
+  std::size_t windows = 0;
+  double duration_s = 0.0;
+  double distance_m = 0.0;         // true path length over the windows (chords of the window ends)
+  double velocity_rmse_mps = 0.0;  // over windows, 3-D
+  double ate_m = 0.0;              // RMSE of the integrated position at the window ends (start-aligned)
+  double end_error_m = 0.0;        // at the last window's end
+  double drift_pct = 0.0;          // end_error_m / distance_m × 100
+};
+
+// The figures of per-window predictions (first_sample in order, as
+// StreamSequence returns them).
+SequenceFigures FiguresOf(const ImuSequence& sequence, const std::vector<WindowEstimate>& windows);
+
+// StreamSequence, then FiguresOf.
+SequenceFigures EvaluateSequence(InertialNetwork& network, const ImuSequence& sequence);
+
+// The baseline that knows only the platform's typical speed: every window
+// predicts the constant body velocity v_B.
+SequenceFigures EvaluateConstantVelocity(const ImuSequence& sequence, const Eigen::Vector3d& v_B);
+
+// The mean label over every window of `sequences` (a platform's typical
+// body velocity, the constant-velocity baseline's prediction).
+Eigen::Vector3d MeanWindowVelocity(const std::vector<ImuSequence>& sequences);
 
 // Online adaptation from windows the fusion has labelled: each item is one
 // window with the LSTM state it was streamed from, so a step costs one LSTM
