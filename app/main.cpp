@@ -142,9 +142,11 @@ int main(int argc, char** argv) {
   std::string dataset_file, dataset_dir, weights_path = "assets/models/learned_imu/shared.pt";
   auto* dataset = app.add_subcommand("dataset", "generate the learned inertial odometry's data from a dataset file");
   dataset->add_option("dataset_file", dataset_file, "dataset file (gauntlet_dataset: 1)")->required();
-  dataset->add_option("--out", out_dir, "output folder")->required();
+  dataset->add_option("--out", out_dir, "output folder");
   dataset->add_option("--threads", threads, "seeds run in parallel")->capture_default_str();
   dataset->add_flag("--no-progress", no_progress, "no progress output");
+  bool hash_only = false;
+  dataset->add_flag("--hash-only", hash_only, "print the generator hash (simulating only the probes) and stop");
 
   std::vector<std::string> platforms;
   estimator::learned_imu::TrainOptions train_options;
@@ -166,6 +168,8 @@ int main(int argc, char** argv) {
   train->add_option("--hidden", network_config.hidden, "LSTM hidden size H")->capture_default_str();
   train->add_option("--validate-every", train_options.validate_every, "steps between validations")
       ->capture_default_str();
+  train->add_flag("--nll-trains-mean", train_options.nll_trains_mean,
+                  "in the NLL phase the NLL also trains the velocity (default: the variance only)");
   train->add_option("--yaw-range", train_options.yaw_range_deg, "random yaw augmentation, ± degrees (0: off)")
       ->capture_default_str();
   train->add_option("--threads", train_threads, "torch intra-op threads")->capture_default_str();
@@ -177,6 +181,26 @@ int main(int argc, char** argv) {
   eval_imu->add_option("--model", eval_models, "LABEL=WEIGHTS (repeatable)")->required();
   eval_imu->add_option("--split", eval_splits, "splits evaluated (repeatable; default validation and test)");
   eval_imu->add_option("--out", eval_out, "also write the figures as JSON here");
+
+  harness::AdaptationRequest adapt_request;
+  std::string adapt_model, adapt_source, adapt_target;
+  auto* adapt_imu = app.add_subcommand("adapt-imu", "LoRA against full fine-tuning on an unseen domain (non-forgetting)");
+  adapt_imu->add_option("model", adapt_model, "pretrained weights")->required();
+  adapt_imu->add_option("source_dir", adapt_source, "the training dataset (source domain)")->required();
+  adapt_imu->add_option("target_dir", adapt_target, "the unseen domain's dataset (train and test splits)")->required();
+  adapt_imu->add_option("--head", adapt_request.head, "head given to the unseen platform")->capture_default_str();
+  adapt_imu->add_option("--max-adapt-s", adapt_request.max_adapt_s, "s of target data to adapt on")
+      ->capture_default_str();
+  adapt_imu->add_option("--rank", adapt_request.rank, "LoRA rank")->capture_default_str();
+  adapt_imu->add_option("--alpha", adapt_request.alpha, "LoRA scale alpha")->capture_default_str();
+  adapt_imu->add_option("--steps", adapt_request.steps, "adaptation steps")->capture_default_str();
+  adapt_imu->add_option("--batch", adapt_request.batch, "windows per step")->capture_default_str();
+  adapt_imu->add_option("--lr", adapt_request.learning_rate, "Adam learning rate")->capture_default_str();
+  adapt_imu->add_option("--seed", adapt_request.seed, "adapter initialisation and window draws")->capture_default_str();
+  bool adapt_windows = false;
+  adapt_imu->add_flag("--single-windows", adapt_windows,
+                      "adapt with OnlineAdapter on single windows instead of stateful streams");
+  adapt_imu->add_option("--out", eval_out, "also write the figures as JSON here");
 
   auto* list = app.add_subcommand("list", "show worlds, zones, routes, platforms, presets, estimators, degradations");
 
@@ -226,6 +250,11 @@ int main(int argc, char** argv) {
     }
     if (dataset->parsed()) {
       const harness::DatasetSpec spec = harness::LoadDatasetSpec(dataset_file, catalog);
+      if (hash_only) {
+        std::cout << harness::DatasetGeneratorHash(spec, catalog) << "\n";
+        return kExitPass;
+      }
+      if (dataset->count("--out") == 0) throw InputError("dataset: --out is required unless --hash-only");
       const auto manifest = harness::GenerateDataset(spec, catalog, out_dir, options);
       std::cout << "dataset " << spec.name << ": " << manifest["sequences"].size() << " sequences, generator hash "
                 << manifest["generator_hash"].get<std::string>() << "\n"
@@ -261,6 +290,22 @@ int main(int argc, char** argv) {
       if (!eval_splits.empty()) request.splits = eval_splits;
       std::string table;
       const auto figures = harness::EvaluateImuModels(request, &table);
+      std::cout << table;
+      if (!eval_out.empty()) {
+        std::ofstream out(eval_out);
+        out << figures.dump(2) << "\n";
+        if (!out) throw RunError(eval_out + ": write failed");
+        std::cout << "figures: " << fs::absolute(eval_out).string() << "\n";
+      }
+      return kExitPass;
+    }
+    if (adapt_imu->parsed()) {
+      adapt_request.model = adapt_model;
+      adapt_request.stateful = !adapt_windows;
+      adapt_request.source_dir = adapt_source;
+      adapt_request.target_dir = adapt_target;
+      std::string table;
+      const auto figures = harness::AdaptationExperiment(adapt_request, &table);
       std::cout << table;
       if (!eval_out.empty()) {
         std::ofstream out(eval_out);

@@ -489,6 +489,105 @@ def open_field():
 
 
 # --------------------------------------------------------------------------
+# outdoor_trail
+
+
+def trail_point(s, straight=600.0, radius=100.0):
+    """Point and heading on the trail at arc length s from its start.
+
+    A stadium: the south straight from (-300, -100) to (300, -100) heading
+    +x, the east semicircle about (300, 0), the north straight back, the
+    west semicircle about (-300, 0); counter-clockwise.
+    """
+    half = straight / 2
+    arc = math.pi * radius
+    s %= 2 * straight + 2 * arc
+    if s < straight:
+        return (-half + s, -radius), 0.0
+    s -= straight
+    if s < arc:
+        th = s / radius
+        return (half + radius * math.sin(th), -radius * math.cos(th)), th
+    s -= arc
+    if s < straight:
+        return (half - s, radius), math.pi
+    s -= straight
+    th = s / radius
+    return (-half - radius * math.sin(th), radius * math.cos(th)), math.pi + th
+
+
+def outdoor_trail():
+    w = World("outdoor_trail",
+              "Flat 900 m x 500 m grassland with a 1.8 km stadium-shaped trail lined by trees and rocks, for fast vehicles.",
+              ["Ground top at z = 0 over x in [-450, 450], y in [-250, 250].",
+               "The trail: straights along y = -100 (eastbound) and y = 100 (westbound)",
+               "from x = -300 to 300, joined by semicircles of radius 100 m about",
+               "(+-300, 0). Trees stand 12-30 m either side of it and rocks 10-20 m,",
+               "nothing within 10 m, so a 2.5 m wide vehicle at 15 m/s keeps clear and",
+               "a LiDAR sees trunks on both sides all the way round."])
+    t_grass = w.texture("grass", "flat", (0.32, 0.46, 0.2), mark="random",
+                        markrgb=(0.5, 0.56, 0.28), random=0.2, size=128)
+    t_rock = w.texture("rock", "flat", (0.45, 0.43, 0.4), mark="random",
+                       markrgb=(0.25, 0.24, 0.22), random=0.25, size=64)
+    w.texture("sky", "gradient", (0.55, 0.7, 0.9), (0.92, 0.95, 1.0), size=256,
+              textype="skybox")
+    w.material("grass", (1, 1, 1, 1), FRICTION_FLOOR, t_grass, tile_m=4.0)
+    w.material("rock", (1, 1, 1, 1), FRICTION_WALL, t_rock, tile_m=1.5)
+    w.material("bark", (0.35, 0.25, 0.15, 1), FRICTION_WALL)
+    w.material("foliage", (0.16, 0.36, 0.12, 1), FRICTION_WALL)
+
+    w.comment("Ground: a finite box with its top at z = 0")
+    w.box("ground", "grass", (-450, -250, -0.5), (450, 250, 0))
+    rng = Rng(0x7A11)
+    length = 2 * 600 + 2 * math.pi * 100
+    w.comment("Trees along the trail: trunk cylinder and crown sphere, 12-30 m either side")
+    k = 0
+    s = 0.0
+    while s < length:
+        (x, y), h = trail_point(s)
+        nx, ny = -math.sin(h), math.cos(h)  # left of the direction of travel
+        for side in (1, -1):
+            off = rng.uniform(12.0, 30.0)
+            r = rng.uniform(0.25, 0.45)
+            height = rng.uniform(3.0, 6.0)
+            crown = rng.uniform(1.5, 2.8)
+            tx, ty = x + side * off * nx, y + side * off * ny
+            w.cylinder(f"tree_trunk_{k}", "bark", tx, ty, 0, height, r)
+            w.sphere(f"tree_crown_{k}", "foliage", (tx, ty, height + crown * 0.6), crown)
+            k += 1
+        s += rng.uniform(18.0, 30.0)
+    w.comment("Rocks: half-buried ellipsoids 10-20 m from the trail")
+    s = 7.0
+    k = 0
+    while s < length:
+        (x, y), h = trail_point(s)
+        nx, ny = -math.sin(h), math.cos(h)
+        side = 1 if rng.uniform(0, 1) < 0.5 else -1
+        off = rng.uniform(10.0 + 2.5, 20.0)
+        a = rng.uniform(0.6, 2.0)
+        w.ellipsoid(f"rock_{k}", "rock", (x + side * off * nx, y + side * off * ny, 0.1),
+                    (a, a * rng.uniform(0.6, 1.0), a * rng.uniform(0.4, 0.8)))
+        k += 1
+        s += rng.uniform(40.0, 70.0)
+    w.light((0, 0, 80), (0.4, 0.3, -1), 0.8, directional=True)
+    w.light((0, 0, 80), (-0.3, -0.5, -1), 0.3, directional=True)
+
+    w.bounds = ((-440, -240, -1), (440, 240, 30))
+    w.zone("south_straight", (-300, -110, -1), (300, -90, 10), "the eastbound straight")
+    w.zone("north_straight", (-300, 90, -1), (300, 110, 10), "the westbound straight")
+    points = []
+    s = 0.0
+    while s < length - 1e-9:
+        (x, y), _ = trail_point(s)
+        points.append((round(x, 3), round(y, 3), 0, 15.0))
+        # 10 m apart on the straights, 5 m (about 3 degrees) on the curves
+        s += 10.0 if (s % (600 + math.pi * 100)) < 600 else 5.0
+    w.route("trail", "the 1.8 km stadium trail, counter-clockwise at 15 m/s",
+            True, ["atv"], points)
+    return w
+
+
+# --------------------------------------------------------------------------
 # tunnel
 
 
@@ -1140,7 +1239,7 @@ def multi_floor():
     return w
 
 
-WORLDS = [calibration_box, office, long_corridor, tunnel, open_field, multi_floor]
+WORLDS = [calibration_box, office, long_corridor, tunnel, open_field, multi_floor, outdoor_trail]
 
 
 def main():

@@ -26,3 +26,10 @@ sequences:
   - {scenario: scenarios/handheld_office_short_loop.yaml, split: validation}
   - {scenario: scenarios/ugv_corridor_stop_and_go_test.yaml, split: test}
   - {scenario: scenarios/handheld_corridor_stop_and_go_test.yaml, split: test}
+  - {scenario: scenarios/ugv_corridor_stop_and_go_fast.yaml, split: train}
+  - {scenario: scenarios/quadruped_corridor_stop_and_go.yaml, split: train}
+  - {scenario: scenarios/handheld_corridor_stop_and_go.yaml, split: train}
+  - {scenario: scenarios/quadrotor_corridor_stop_and_go.yaml, split: train}
+  - {scenario: scenarios/ugv_open_field_figure8_slow.yaml, split: train}
+  - {scenario: scenarios/quadruped_open_field_figure8_slow.yaml, split: train}
+  - {scenario: scenarios/handheld_open_field_figure8_slow.yaml, split: train}

@@ -1,6 +1,8 @@
 #include "gauntlet/harness/imu_training.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -63,11 +65,10 @@ json TrainImuModel(const ImuTrainingRequest& request) {
   };
   const li::TrainResult result = li::Train(network, train, validation, options);
 
-  // Validation MSE per platform, streamed as on line is not what the
-  // selection used; these are the selection's figures (runs of M windows).
+  // Validation MSE per platform (streamed whole, as the selection's).
   json per_platform = json::object();
   for (const auto& p : platforms) {
-    per_platform[p] = li::ValidationMse(network, OfPlatforms(validation, {p}), options.sequence_windows, options.threads);
+    per_platform[p] = li::ValidationMse(network, OfPlatforms(validation, {p}), options.threads);
   }
   fs::create_directories(request.weights_path.parent_path().empty() ? fs::path(".") : request.weights_path.parent_path());
   network.Save(request.weights_path);
@@ -94,6 +95,8 @@ json TrainImuModel(const ImuTrainingRequest& request) {
                       {"sequence_windows", options.sequence_windows},
                       {"learning_rate", options.learning_rate},
                       {"mse_steps", options.mse_steps},
+                      {"nll_lr_scale", options.nll_lr_scale},
+                      {"nll_trains_mean", options.nll_trains_mean},
                       {"yaw_range_deg", options.yaw_range_deg},
                       {"gyro_noise", options.gyro_noise},
                       {"accel_noise", options.accel_noise},
@@ -177,6 +180,125 @@ json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) 
     out["sequences"].push_back(row);
   }
   if (table != nullptr) *table = t.str();
+  return out;
+}
+
+namespace {
+
+// The mean ATE and drift of `network` through `head` over sequences.
+std::pair<double, double> MeanFigures(li::InertialNetwork& network, const std::vector<const li::ImuSequence*>& seqs,
+                                      int head) {
+  double ate = 0.0, drift = 0.0;
+  for (const auto* s : seqs) {
+    const li::SequenceFigures f = li::EvaluateSequence(network, *s, head);
+    ate += f.ate_m;
+    drift += f.drift_pct;
+  }
+  const auto n = static_cast<double>(std::max<std::size_t>(1, seqs.size()));
+  return {ate / n, drift / n};
+}
+
+// The first `seconds` of a sequence.
+li::ImuSequence Head(const li::ImuSequence& s, double seconds) {
+  li::ImuSequence out = s;
+  const std::size_t n = std::min(s.samples.size(), static_cast<std::size_t>(std::llround(seconds * li::kSampleRateHz)) + 1);
+  out.samples.resize(n);
+  return out;
+}
+
+}  // namespace
+
+json AdaptationExperiment(const AdaptationRequest& request, std::string* table) {
+  const LoadedDataset source = ReadDataset(request.source_dir);
+  const LoadedDataset target = ReadDataset(request.target_dir);
+  li::SetComputeThreads(1);
+  std::vector<const li::ImuSequence*> source_seqs, target_seqs;
+  for (const auto* list : {&source.validation, &source.test}) {
+    for (const auto& s : *list) {
+      if (s.platform == request.head) source_seqs.push_back(&s);
+    }
+  }
+  for (const auto& s : target.test) target_seqs.push_back(&s);
+  if (source_seqs.empty()) throw InputError("adapt-imu: the source dataset has no validation or test sequence of " + request.head);
+  if (target.train.empty() || target_seqs.empty()) {
+    throw InputError("adapt-imu: the target dataset needs a train split (adaptation data) and a test split");
+  }
+  std::vector<li::ImuSequence> adapt;
+  double adapt_s = 0.0;
+  for (const auto& s : target.train) {
+    const double left = request.max_adapt_s - adapt_s;
+    if (left < 1.0 + 1.0 / li::kSampleRateHz) break;
+    adapt.push_back(Head(s, left));
+    adapt_s += static_cast<double>(adapt.back().samples.size() - 1) / li::kSampleRateHz;
+  }
+
+  json out;
+  out["request"] = {{"head", request.head},      {"max_adapt_s", request.max_adapt_s}, {"adapt_s", adapt_s},
+                    {"rank", request.rank},      {"alpha", request.alpha},             {"steps", request.steps},
+                    {"batch", request.batch},    {"learning_rate", request.learning_rate},
+                    {"seed", request.seed}};
+  for (const auto* s : source_seqs) out["source"].push_back(s->name);
+  for (const auto* s : target_seqs) out["target"].push_back(s->name);
+
+  li::InertialNetwork base = li::InertialNetwork::Load(request.model);
+  const int head = base.HeadIndex(request.head);
+  const auto [target0, target_drift0] = MeanFigures(base, target_seqs, head);
+  const auto [source0, source_drift0] = MeanFigures(base, source_seqs, head);
+  out["rows"]["pretrained"] = {{"target_ate_m", target0},  {"target_drift_pct", target_drift0},
+                               {"source_ate_m", source0},  {"source_change_pct", 0.0},
+                               {"trainable", 0},           {"wall_s", 0.0}};
+  for (const bool lora : {true, false}) {
+    li::InertialNetwork net = base.Clone();
+    if (lora) net.AddLora(request.rank, request.alpha, request.seed);
+    const auto set = lora ? li::TrainableSet::kLora : li::TrainableSet::kAll;
+    const auto wall_start = std::chrono::steady_clock::now();
+    if (request.stateful) {
+      // Streams over the adaptation data with the LSTM state carried
+      // (Train), the data relabelled for the head the platform is given.
+      std::vector<li::ImuSequence> data = adapt;
+      for (auto& s : data) s.platform = request.head;
+      li::TrainOptions o;
+      o.steps = request.steps;
+      o.batch = request.batch;
+      o.learning_rate = request.learning_rate;
+      o.mse_steps = request.steps;
+      o.trainable = set;
+      o.seed = request.seed;
+      o.validate_every = std::max(1, request.steps / 10);
+      li::Train(net, data, data, o);
+    } else {
+      li::OnlineAdapter adapter(net, set, request.learning_rate, 1 << 20, request.seed);
+      for (const auto& s : adapt) li::StreamSequence(net, s, head, &adapter);
+      for (int k = 0; k < request.steps; ++k) adapter.Step(request.batch);
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const auto [t_ate, t_drift] = MeanFigures(net, target_seqs, head);
+    const auto [s_ate, s_drift] = MeanFigures(net, source_seqs, head);
+    out["rows"][lora ? "lora" : "full"] = {{"target_ate_m", t_ate},
+                                           {"target_drift_pct", t_drift},
+                                           {"source_ate_m", s_ate},
+                                           {"source_change_pct", 100.0 * (s_ate - source0) / source0},
+                                           {"trainable", net.TrainableCount(set)},
+                                           {"wall_s", wall_s}};
+  }
+  if (table != nullptr) {
+    std::ostringstream t;
+    t << std::left << std::setw(22) << "model" << std::right << std::setw(14) << "target ATE m" << std::setw(14)
+      << "target drift%" << std::setw(14) << "source ATE m" << std::setw(16) << "source change%" << std::setw(12)
+      << "trainable" << "\n";
+    for (const char* row : {"pretrained", "lora", "full"}) {
+      const json& r = out["rows"][row];
+      const std::string label = std::string(row) == "lora"   ? "LoRA r=" + std::to_string(request.rank)
+                                : std::string(row) == "full" ? "full fine-tuning"
+                                                             : "pretrained";
+      t << std::left << std::setw(22) << label << std::right << std::fixed << std::setprecision(3) << std::setw(14)
+        << r["target_ate_m"].get<double>() << std::setprecision(2) << std::setw(14) << r["target_drift_pct"].get<double>()
+        << std::setprecision(3) << std::setw(14) << r["source_ate_m"].get<double>() << std::setprecision(1)
+        << std::setw(16) << r["source_change_pct"].get<double>() << std::setw(12) << r["trainable"].get<std::int64_t>()
+        << "\n";
+    }
+    *table = t.str();
+  }
   return out;
 }
 

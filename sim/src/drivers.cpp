@@ -118,6 +118,7 @@ constexpr double kUgvHeight = 0.15;        // chassis centre on 0.1 m wheels
 constexpr double kQuadrotorHeight = 1.5;   // flight altitude
 constexpr double kHandheldHeight = 1.3;    // chest height
 constexpr double kQuadrupedHeight = 0.365; // trunk origin at 0.30 m leg stance
+constexpr double kAtvHeight = 0.53;        // chassis centre on 0.33 m wheels, springs settled
 
 // ugv: pure pursuit on a skid-steer base, speed from the reference's
 // progress along the route.
@@ -176,6 +177,66 @@ class UgvDriver final : public Driver {
   const Path& path_;
   SmoothReference ref_;
   std::array<int, 2> left_, right_;
+  double s_robot_ = 0.0;
+  double lag_ = 0.0;
+};
+
+// atv: pure pursuit with Ackermann steering of the front wheels and all
+// four wheels driven at the speed of the reference's progress along the
+// route (the driven wheels share one speed; the tyres scrub a little in
+// turns, as on a vehicle with locked differentials).
+class AtvDriver final : public Driver {
+ public:
+  AtvDriver(const mjModel* m, int base, const Path& path)
+      : base_(base), path_(path), ref_(path, {2.0, 3.0, 8.0}, kAtvHeight, 3.0),
+        steer_{ActuatorId(m, "steer_front_left"), ActuatorId(m, "steer_front_right")},
+        wheels_{ActuatorId(m, "wheel_front_left"), ActuatorId(m, "wheel_front_right"),
+                ActuatorId(m, "wheel_rear_left"), ActuatorId(m, "wheel_rear_right")} {}
+
+  void Control(const mjModel* m, mjData* d, double /*t_s*/, double dt_s) override {
+    constexpr double kWheelbase = 1.5;  // m, front to rear axle
+    constexpr double kTrack = 1.3;      // m, between the wheel centres
+    constexpr double kRadius = 0.33;    // m, wheel radius
+    ref_.Advance(dt_s);
+    const BodyState s = ReadBody(m, d, base_);
+    s_robot_ = path_.Project(s.p_W, s_robot_ - 1.0, s_robot_ + 5.0);
+    const double s_ref = ref_.follower().s();
+    const double v_fwd = s.R_WB.col(0).dot(s.v_W);
+    const double v_cmd = std::clamp(ref_.follower().speed() + 0.8 * (s_ref - s_robot_), 0.0, 16.0);
+    // Pure pursuit about the rear axle: curvature 2 sin α / l_d.
+    const double lookahead = 3.0 + 0.6 * std::abs(v_fwd);
+    const Eigen::Vector3d rear = s.p_W - 0.75 * s.R_WB.col(0);
+    const Eigen::Vector3d goal = path_.PositionAt(s_robot_ + lookahead);
+    const Eigen::Vector3d to_goal_B = s.R_WB.transpose() * (goal - rear);
+    const double alpha = std::atan2(to_goal_B.y(), to_goal_B.x());
+    const double ld = std::max(to_goal_B.head<2>().norm(), 0.5);
+    const double delta = std::clamp(std::atan(2.0 * kWheelbase * std::sin(alpha) / ld), -0.5, 0.5);
+    double left = delta, right = delta;
+    if (std::abs(delta) > 1e-6) {
+      const double R = kWheelbase / std::tan(delta);  // signed turn radius, + to the left
+      left = std::atan(kWheelbase / (R - 0.5 * kTrack));
+      right = std::atan(kWheelbase / (R + 0.5 * kTrack));
+    }
+    d->ctrl[steer_[0]] = left;
+    d->ctrl[steer_[1]] = right;
+    for (int w : wheels_) d->ctrl[w] = v_cmd / kRadius;
+    lag_ = s_ref - s_robot_;
+  }
+
+  double TrackingError(const mjModel* m, const mjData* d) const override {
+    const BodyState s = ReadBody(m, d, base_);
+    const double lateral = (s.p_W - path_.PositionAt(s_robot_)).head<2>().norm();
+    // Falling 6 m behind the reference fails the run as drifting 3 m off the path.
+    return std::max(lateral, std::abs(lag_) * MaxTrackingError() / 6.0);
+  }
+  double MaxTrackingError() const override { return 3.0; }
+
+ private:
+  int base_;
+  const Path& path_;
+  SmoothReference ref_;
+  std::array<int, 2> steer_;
+  std::array<int, 4> wheels_;
   double s_robot_ = 0.0;
   double lag_ = 0.0;
 };
@@ -402,6 +463,7 @@ double PlatformNominalHeight(const std::string& platform) {
   if (platform == "quadrotor") return kQuadrotorHeight;
   if (platform == "handheld") return kHandheldHeight;
   if (platform == "quadruped") return kQuadrupedHeight;
+  if (platform == "atv") return kAtvHeight;
   UnknownPlatform(platform);
 }
 
@@ -411,6 +473,7 @@ std::unique_ptr<Driver> CreateDriver(const std::string& platform, const mjModel*
   if (platform == "quadrotor") return std::make_unique<QuadrotorDriver>(m, base, path);
   if (platform == "handheld") return std::make_unique<HandheldDriver>(m, base, path);
   if (platform == "quadruped") return std::make_unique<QuadrupedDriver>(m, base, path);
+  if (platform == "atv") return std::make_unique<AtvDriver>(m, base, path);
   UnknownPlatform(platform);
 }
 

@@ -59,7 +59,7 @@ std::vector<std::string> WorldNames() {
   return names;
 }
 
-std::vector<std::string> PlatformNames() { return {"handheld", "quadrotor", "quadruped", "ugv"}; }
+std::vector<std::string> PlatformNames() { return {"atv", "handheld", "quadrotor", "quadruped", "ugv"}; }
 
 WorldInfo LoadWorldInfo(const std::string& name) {
   const auto names = WorldNames();

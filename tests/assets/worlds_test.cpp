@@ -37,9 +37,9 @@ namespace fs = std::filesystem;
 
 const fs::path kWorldDir = fs::path(GAUNTLET_SOURCE_ROOT) / "assets" / "worlds";
 
-const std::vector<std::string> kWorlds = {"calibration_box", "office",     "long_corridor",
-                                          "tunnel",          "open_field", "multi_floor"};
-const std::set<std::string> kPlatforms = {"ugv", "quadruped", "handheld", "quadrotor"};
+const std::vector<std::string> kWorlds = {"calibration_box", "office",      "long_corridor", "tunnel",
+                                          "open_field",      "multi_floor", "outdoor_trail"};
+const std::set<std::string> kPlatforms = {"ugv", "quadruped", "handheld", "quadrotor", "atv"};
 
 // Route clearance (world rules): a platform 0.6 m wide keeps 0.5 m from any
 // geometry, so lines 0.3 m and 0.8 m either side of the route must be clear.
@@ -432,6 +432,8 @@ const std::map<std::string, Catalogue>& Catalogues() {
        {{"center", "far_edge"}, {"loop", "line"}, {{"loop", 150, 1e9}}, 200, 200, 3.0}},
       {"multi_floor",
        {{"floor0", "floor1", "floor2", "stairwell"}, {"tour", "ground_loop"}, {}, 30, 20, 2.0}},
+      {"outdoor_trail",
+       {{"south_straight", "north_straight"}, {"trail"}, {{"trail", 1800, 1e9}}, 800, 400, 15.0}},
   };
   return catalogue;
 }
@@ -711,6 +713,9 @@ TEST_P(WorldTest, ComposedWithHarnessSectionsPhysicsRestsOnRaySurfaces) {
 // of eight horizontal rays 1 m above the floor hits within 100 m.
 TEST_P(WorldTest, LidarSeesGeometryFromEveryWaypoint) {
   if (name_ == "open_field") GTEST_SKIP() << "open by design: the ground is all there is near";
+  if (name_ == "outdoor_trail") {
+    GTEST_SKIP() << "open by design: eight rays pass between the trail's scattered trees";
+  }
   for (const Route& r : sidecar_.routes) {
     for (std::size_t k = 0; k < r.waypoints.size(); ++k) {
       double nearest = -1;

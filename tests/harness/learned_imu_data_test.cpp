@@ -169,7 +169,7 @@ TEST(Training, A200StepTinyModelHalvesItsValidationLoss) {
   EXPECT_LE(r.best_val_mse, 0.5 * r.initial_val_mse)
       << "initial " << r.initial_val_mse << ", best " << r.best_val_mse << " at step " << r.best_step;
   // The weights kept are the best validation's.
-  EXPECT_NEAR(li::ValidationMse(net, validation, 3), r.best_val_mse, 1e-6 * r.best_val_mse);
+  EXPECT_NEAR(li::ValidationMse(net, validation), r.best_val_mse, 1e-6 * r.best_val_mse);
 }
 
 TEST(Training, IsDeterministic) {

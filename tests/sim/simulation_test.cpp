@@ -354,3 +354,62 @@ TEST(MountErrorTest, UnknownMountIsAnInputErrorNamingMountAndPlatform) {
 
 }  // namespace
 }  // namespace gauntlet::sim
+
+namespace gauntlet::sim {
+namespace {
+
+// --- atv -----------------------------------------------------------------
+
+// The atv on the outdoor trail: it starts at rest on the south straight
+// (y = -100 m, heading +x) and must reach the route's 15 m/s there, hold the
+// line, and sit on its sprung wheels at the platform's nominal height. The
+// reference accelerates at 2 m/s², so 15 m/s is reached after 7.5 s and
+// held from about 10 s until the east turn at x = 300 m (after ~40 s).
+// Chassis centre at rest: 0.33 m wheel radius + 0.22 m hub offset − the
+// spring sag, 300 kg sprung over four 35 kN/m springs: 0.55 − 0.021 m.
+constexpr double kAtvSettledHeight = 0.55 - 300.0 * 9.81 / (4.0 * 35000.0);
+
+TEST(AtvTest, ReachesFifteenMetresPerSecondOnTheTrailAndHoldsTheLine) {
+  const NamedRoute route = WorldRoute("outdoor_trail", "trail");
+  SimulationConfig config;
+  config.world = "outdoor_trail";
+  config.platform = "atv";
+  config.route = route.points;
+  config.route_closed = route.closed;
+  const std::vector<SimSample> s = Record(config, 30.0);
+  double min_speed = 1e9, max_speed = 0.0, worst_lateral = 0.0, worst_height = 0.0;
+  for (const SimSample& x : s) {
+    const double t = ToSeconds(x.truth.t);
+    if (t < 15.0) continue;
+    const double v = x.truth.v_WB_W.norm();
+    min_speed = std::min(min_speed, v);
+    max_speed = std::max(max_speed, v);
+    worst_lateral = std::max(worst_lateral, std::abs(x.truth.X_WB.translation().y() + 100.0));
+    worst_height = std::max(worst_height, std::abs(x.truth.X_WB.translation().z() - kAtvSettledHeight));
+  }
+  // Speed within 0.5 m/s of the route's, the track within 0.2 m of the line
+  // (pure pursuit on a straight converges), the chassis within 2 cm of its
+  // settled height (the springs carry a constant load on flat ground).
+  EXPECT_GT(min_speed, 14.5);
+  EXPECT_LT(max_speed, 15.5);
+  EXPECT_LT(worst_lateral, 0.2);
+  EXPECT_LT(worst_height, 0.02);
+}
+
+TEST(AtvTest, IsDeterministic) {
+  const NamedRoute route = WorldRoute("outdoor_trail", "trail");
+  SimulationConfig config;
+  config.world = "outdoor_trail";
+  config.platform = "atv";
+  config.route = route.points;
+  config.route_closed = route.closed;
+  Simulation first(config), second(config);
+  for (int k = 0; k < 3000; ++k) {
+    const SimSample a = first.Step(), b = second.Step();
+    ASSERT_EQ(std::memcmp(a.f_I.data(), b.f_I.data(), 3 * sizeof(double)), 0) << "step " << k;
+    ASSERT_EQ(std::memcmp(a.w_WI_I.data(), b.w_WI_I.data(), 3 * sizeof(double)), 0) << "step " << k;
+  }
+}
+
+}  // namespace
+}  // namespace gauntlet::sim

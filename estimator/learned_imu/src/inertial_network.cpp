@@ -70,7 +70,7 @@ torch::Tensor ScaleInput(const torch::Tensor& x) {
 }
 
 torch::Tensor VelocityOf(const torch::Tensor& out) { return out.narrow(1, 0, 3); }
-torch::Tensor LogVarOf(const torch::Tensor& out) { return out.narrow(1, 3, 3).clamp(-12.0, 6.0); }
+torch::Tensor LogVarOf(const torch::Tensor& out) { return out.narrow(1, 3, 3).clamp(-9.0, 6.0); }
 
 InertialNetwork::Impl::Impl(const NetworkConfig& cfg) : config(cfg) {
   if (config.channels < 1 || config.hidden < 1) throw InputError("inertial network: channels and hidden must be >= 1");

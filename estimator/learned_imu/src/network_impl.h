@@ -70,7 +70,9 @@ struct InertialNetwork::Impl {
 torch::Tensor ScaleInput(const torch::Tensor& x);
 
 // Velocity and log-variance halves of head outputs (batch, 6); the
-// log-variance is clamped to [-12, 6] (σ from 2.5 mm/s to 20 m/s).
+// log-variance is clamped to [-9, 6] (σ from 11 mm/s to 20 m/s): a floor,
+// so that the NLL cannot buy a lower loss on the training windows by
+// shrinking σ without bound.
 torch::Tensor VelocityOf(const torch::Tensor& out);
 torch::Tensor LogVarOf(const torch::Tensor& out);
 

@@ -1,5 +1,6 @@
 #include "gauntlet/estimator/learned_imu/training.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -49,6 +50,18 @@ torch::Tensor NllLoss(const torch::Tensor& out, const torch::Tensor& label) {
   return (0.5 * (e * e * torch::exp(-s) + s)).sum(1).mean();
 }
 
+// The NLL phase's loss with the mean held by the MSE: `out` carries the
+// velocity from the network and the log-variance from the heads applied to
+// the detached LSTM state (Forward with detach_variance), and the NLL sees
+// the velocity detached. So the NLL trains the heads' variance rows only;
+// the MSE keeps training everything that makes the velocity.
+torch::Tensor HeldMeanNllLoss(const torch::Tensor& out, const torch::Tensor& label) {
+  const torch::Tensor e = VelocityOf(out).detach() - label;
+  const torch::Tensor s = LogVarOf(out);
+  const torch::Tensor ev = VelocityOf(out) - label;
+  return (0.5 * (e * e * torch::exp(-s) + s)).sum(1).mean() + (ev * ev).sum(1).mean();
+}
+
 torch::Tensor MseLoss(const torch::Tensor& out, const torch::Tensor& label) {
   const torch::Tensor e = VelocityOf(out) - label;
   return (e * e).sum(1).mean();
@@ -83,80 +96,88 @@ Batch MakeBatch(const std::vector<PreparedSequence>& data, const std::vector<std
   return b;
 }
 
-// Runs items through the network from a zero state: outputs (B, M, 6).
-torch::Tensor Forward(const InertialNetwork::Impl& m, const Batch& b) {
+// Runs items through the network from the state (h, c), which it then
+// replaces: outputs (B, M, 6). With detach_variance the log-variance half
+// comes from the heads applied to the detached state, so that no gradient
+// of it reaches the LSTM or the backbone.
+torch::Tensor Forward(const InertialNetwork::Impl& m, const Batch& b, torch::Tensor& h, torch::Tensor& c,
+                      bool detach_variance = false) {
   const std::int64_t B = b.input.size(0), M = b.input.size(1);
   const torch::Tensor features = m.Backbone(b.input.view({B * M, kChannels, kWindowSamples})).view({B, M, -1});
-  torch::Tensor h = torch::zeros({B, m.config.hidden}), c = torch::zeros({B, m.config.hidden});
   std::vector<torch::Tensor> outs;
   for (std::int64_t j = 0; j < M; ++j) {
     m.Cell(features.select(1, j), h, c);
-    outs.push_back(m.Heads(h, b.head));
+    torch::Tensor out = m.Heads(h, b.head);
+    if (detach_variance) out = torch::cat({out.narrow(1, 0, 3), m.Heads(h.detach(), b.head).narrow(1, 3, 3)}, 1);
+    outs.push_back(out);
   }
   return torch::stack(outs, 1);
 }
 
-// Augmentation in place: a yaw about body z for inputs (channels 0-1 and
-// 3-4) and labels, one uniform bias per channel per item, white noise.
-void Augment(Batch& b, const TrainOptions& o, std::mt19937_64& rng, at::Generator& gen) {
+// One stream of the stateful training: it walks one sequence from near its
+// start, M windows a step, its LSTM state carried from step to step (and
+// detached: truncated back-propagation through time), as the estimator
+// streams on line. Its augmentation (yaw, bias) is fixed for the walk.
+struct Stream {
+  std::size_t sequence = 0;
+  std::size_t next = 0;  // first sample of the next step's windows
+  float cos_yaw = 1.0f, sin_yaw = 0.0f;
+  std::array<float, kChannels> bias{};
+  torch::Tensor h, c;  // (1, H)
+};
+
+// Augmentation in place: each item's yaw about body z for inputs (channels
+// 0-1 and 3-4) and labels, its bias per channel, and white noise.
+void Augment(Batch& b, const std::vector<Stream>& streams, const TrainOptions& o, at::Generator& gen) {
   const std::int64_t B = b.input.size(0);
-  if (o.yaw_range_deg > 0.0) {
-    const double range = o.yaw_range_deg * M_PI / 180.0;
-    std::uniform_real_distribution<double> yaw(-range, range);
-    std::vector<float> cs, sn;
-    for (std::int64_t i = 0; i < B; ++i) {
-      const double a = yaw(rng);
-      cs.push_back(static_cast<float>(std::cos(a)));
-      sn.push_back(static_cast<float>(std::sin(a)));
-    }
-    const torch::Tensor c = torch::tensor(cs), s = torch::tensor(sn);
-    const auto rotate = [&](torch::Tensor& t, int axis_dim, int first, const std::vector<std::int64_t>& shape) {
-      const torch::Tensor cc = c.view(shape), ss = s.view(shape);
-      const torch::Tensor x = t.select(axis_dim, first).clone(), y = t.select(axis_dim, first + 1).clone();
-      t.select(axis_dim, first).copy_(cc * x - ss * y);
-      t.select(axis_dim, first + 1).copy_(ss * x + cc * y);
-    };
-    for (int first : {0, 3}) rotate(b.input, 2, first, {B, 1, 1});
-    rotate(b.label, 2, 0, {B, 1});
+  std::vector<float> cs, sn, bias;
+  for (const Stream& s : streams) {
+    cs.push_back(s.cos_yaw);
+    sn.push_back(s.sin_yaw);
+    bias.insert(bias.end(), s.bias.begin(), s.bias.end());
   }
-  const float bias_hw[kChannels] = {static_cast<float>(o.gyro_bias), static_cast<float>(o.gyro_bias),
-                                    static_cast<float>(o.gyro_bias), static_cast<float>(o.accel_bias),
-                                    static_cast<float>(o.accel_bias), static_cast<float>(o.accel_bias)};
+  const torch::Tensor c = torch::tensor(cs), sv = torch::tensor(sn);
+  const auto rotate = [&](torch::Tensor& t, int first, const std::vector<std::int64_t>& shape) {
+    const torch::Tensor cc = c.view(shape), ss = sv.view(shape);
+    const torch::Tensor x = t.select(2, first).clone(), y = t.select(2, first + 1).clone();
+    t.select(2, first).copy_(cc * x - ss * y);
+    t.select(2, first + 1).copy_(ss * x + cc * y);
+  };
+  for (int first : {0, 3}) rotate(b.input, first, {B, 1, 1});
+  rotate(b.label, 0, {B, 1});
+  b.input += torch::from_blob(bias.data(), {B, 1, kChannels, 1}, torch::kFloat32).clone();
   const float noise_sd[kChannels] = {static_cast<float>(o.gyro_noise), static_cast<float>(o.gyro_noise),
                                      static_cast<float>(o.gyro_noise), static_cast<float>(o.accel_noise),
                                      static_cast<float>(o.accel_noise), static_cast<float>(o.accel_noise)};
-  const torch::Tensor hw = torch::from_blob(const_cast<float*>(bias_hw), {1, 1, kChannels, 1}, torch::kFloat32).clone();
   const torch::Tensor sd = torch::from_blob(const_cast<float*>(noise_sd), {1, 1, kChannels, 1}, torch::kFloat32).clone();
-  b.input += (torch::rand({B, 1, kChannels, 1}, gen) * 2.0 - 1.0) * hw;
   b.input += torch::randn(b.input.sizes(), gen) * sd;
 }
 
-// Every non-overlapping run of M windows of every sequence, from sample 0.
-std::vector<std::pair<std::size_t, std::size_t>> ValidationItems(const std::vector<PreparedSequence>& data, int M) {
-  std::vector<std::pair<std::size_t, std::size_t>> items;
-  const std::size_t span = static_cast<std::size_t>(M) * kN;
-  for (std::size_t k = 0; k < data.size(); ++k) {
-    const std::size_t n = data[k].sequence->samples.size();
-    for (std::size_t start = 0; start + span < n; start += span) items.emplace_back(k, start);
-  }
-  return items;
-}
-
-double MeanMse(const InertialNetwork::Impl& m, const std::vector<PreparedSequence>& data, int M) {
+// The velocity MSE of every window of every sequence, each streamed whole
+// from a zero state at its first sample (as on line); no augmentation.
+double StreamMse(const InertialNetwork::Impl& m, const std::vector<PreparedSequence>& data) {
   torch::NoGradGuard no_grad;
-  const auto items = ValidationItems(data, M);
   double sum = 0.0;
   std::size_t count = 0;
-  constexpr std::size_t kChunk = 64;
-  for (std::size_t i = 0; i < items.size(); i += kChunk) {
-    const std::vector<std::pair<std::size_t, std::size_t>> chunk(
-        items.begin() + static_cast<std::ptrdiff_t>(i),
-        items.begin() + static_cast<std::ptrdiff_t>(std::min(items.size(), i + kChunk)));
-    const Batch b = MakeBatch(data, chunk, M);
-    const torch::Tensor out = Forward(m, b).view({-1, 6});
-    const torch::Tensor e = VelocityOf(out) - b.label.view({-1, 3});
-    sum += (e * e).sum().item<double>();
-    count += static_cast<std::size_t>(out.size(0));
+  for (const PreparedSequence& p : data) {
+    const std::size_t n = p.sequence->samples.size();
+    const std::int64_t J = static_cast<std::int64_t>((n - 1) / kN);
+    if (J == 0) continue;
+    // The backbone has no state: all windows at once; the LSTM in order.
+    const torch::Tensor windows =
+        p.input.narrow(1, 0, J * kWindowSamples).view({kChannels, J, kWindowSamples}).permute({1, 0, 2}).contiguous();
+    const torch::Tensor features = m.Backbone(windows);
+    torch::Tensor h = torch::zeros({1, m.config.hidden}), c = torch::zeros({1, m.config.hidden});
+    for (std::int64_t j = 0; j < J; ++j) {
+      m.Cell(features.narrow(0, j, 1), h, c);
+      const torch::Tensor v = VelocityOf(m.Head(h, p.head));
+      const Eigen::Vector3d label = WindowVelocityLabel(*p.sequence, static_cast<std::size_t>(j) * kN);
+      for (int i = 0; i < 3; ++i) {
+        const double e = v[0][i].item<double>() - label(i);
+        sum += e * e;
+      }
+      ++count;
+    }
   }
   return count == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(count);
 }
@@ -171,11 +192,10 @@ void FreezeAll(InertialNetwork::Impl& m) {
 
 }  // namespace
 
-double ValidationMse(InertialNetwork& network, const std::vector<ImuSequence>& sequences, int sequence_windows,
-                     int threads) {
+double ValidationMse(InertialNetwork& network, const std::vector<ImuSequence>& sequences, int threads) {
   torch::set_num_threads(std::max(1, threads));
-  const auto data = Prepare(network, sequences, static_cast<std::size_t>(sequence_windows) * kN + 1);
-  return MeanMse(network.impl(), data, sequence_windows);
+  const auto data = Prepare(network, sequences, kN + 1);
+  return StreamMse(network.impl(), data);
 }
 
 TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& train,
@@ -184,51 +204,93 @@ TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& trai
   torch::set_num_threads(std::max(1, options.threads));
   const int M = options.sequence_windows;
   const std::size_t span = static_cast<std::size_t>(M) * kN;
-  const auto data = Prepare(network, train, span + 1);
-  const auto val = Prepare(network, validation, span + 1);
+  // A stream starts within its sequence's first window and takes M windows a step.
+  const auto data = Prepare(network, train, span + kN + 1);
+  const auto val = Prepare(network, validation, kN + 1);
   if (data.empty()) throw InputError("learned IMU training: no training sequences");
   if (val.empty()) throw InputError("learned IMU training: no validation sequences");
   InertialNetwork::Impl& m = network.impl();
+  const int H = m.config.hidden;
 
-  // Items are drawn with probability proportional to each sequence's number of starts.
-  std::vector<double> starts;
-  for (const auto& p : data) starts.push_back(static_cast<double>(p.sequence->samples.size() - span));
-  std::discrete_distribution<std::size_t> pick_sequence(starts.begin(), starts.end());
+  // Streams pick sequences in proportion to their length.
+  std::vector<double> lengths;
+  for (const auto& p : data) lengths.push_back(static_cast<double>(p.sequence->samples.size()));
+  std::discrete_distribution<std::size_t> pick_sequence(lengths.begin(), lengths.end());
   std::mt19937_64 rng(options.seed);
   at::Generator gen = at::detail::createCPUGenerator(options.seed ^ 0x9e3779b97f4a7c15ULL);
+  const double yaw_range = options.yaw_range_deg * M_PI / 180.0;
+  const auto start_stream = [&](Stream& s) {
+    s.sequence = pick_sequence(rng);
+    s.next = std::uniform_int_distribution<std::size_t>(0, kN - 1)(rng);
+    const double yaw = yaw_range > 0.0 ? std::uniform_real_distribution<double>(-yaw_range, yaw_range)(rng) : 0.0;
+    s.cos_yaw = static_cast<float>(std::cos(yaw));
+    s.sin_yaw = static_cast<float>(std::sin(yaw));
+    for (int ch = 0; ch < kChannels; ++ch) {
+      const double half = ch < 3 ? options.gyro_bias : options.accel_bias;
+      s.bias[static_cast<std::size_t>(ch)] =
+          half > 0.0 ? static_cast<float>(std::uniform_real_distribution<double>(-half, half)(rng)) : 0.0f;
+    }
+    s.h = torch::zeros({1, H});
+    s.c = torch::zeros({1, H});
+  };
+  std::vector<Stream> streams(static_cast<std::size_t>(options.batch));
+  for (Stream& s : streams) start_stream(s);
 
   std::vector<torch::Tensor> params = m.SetTrainable(options.trainable);
   torch::optim::Adam adam(params, torch::optim::AdamOptions(options.learning_rate));
+  const bool has_nll = options.mse_steps < options.steps;
 
   TrainResult result;
-  result.initial_val_mse = MeanMse(m, val, M);
+  result.initial_val_mse = StreamMse(m, val);
   result.best_val_mse = result.initial_val_mse;
   std::vector<torch::Tensor> best = m.Snapshot();
   double loss_sum = 0.0;
   int loss_count = 0;
   for (int step = 1; step <= options.steps; ++step) {
     std::vector<std::pair<std::size_t, std::size_t>> items;
-    for (int i = 0; i < options.batch; ++i) {
-      const std::size_t k = pick_sequence(rng);
-      std::uniform_int_distribution<std::size_t> start(0, data[k].sequence->samples.size() - span - 1);
-      items.emplace_back(k, start(rng));
+    for (Stream& s : streams) {
+      if (s.next + span + 1 > data[s.sequence].sequence->samples.size()) start_stream(s);
+      items.emplace_back(s.sequence, s.next);
+    }
+    if (step == options.mse_steps + 1) {
+      // The NLL phase: a smaller step, and the selection starts afresh so
+      // that the kept weights have a trained variance.
+      for (auto& group : adam.param_groups()) {
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(options.learning_rate * options.nll_lr_scale);
+      }
+      result.best_val_mse = std::numeric_limits<double>::infinity();
     }
     Batch b = MakeBatch(data, items, M);
-    Augment(b, options, rng, gen);
-    const torch::Tensor out = Forward(m, b).view({-1, 6});
+    Augment(b, streams, options, gen);
+    std::vector<torch::Tensor> hs, cs;
+    for (const Stream& s : streams) {
+      hs.push_back(s.h);
+      cs.push_back(s.c);
+    }
+    torch::Tensor h = torch::cat(hs), c = torch::cat(cs);
+    const bool held_mean = step > options.mse_steps && !options.nll_trains_mean;
+    const torch::Tensor out = Forward(m, b, h, c, held_mean).view({-1, 6});
     const torch::Tensor label = b.label.view({-1, 3});
-    const torch::Tensor loss = step <= options.mse_steps ? MseLoss(out, label) : NllLoss(out, label);
+    const torch::Tensor loss = step <= options.mse_steps ? MseLoss(out, label)
+                               : options.nll_trains_mean ? NllLoss(out, label)
+                                                         : HeldMeanNllLoss(out, label);
     adam.zero_grad();
     loss.backward();
     adam.step();
+    for (std::size_t i = 0; i < streams.size(); ++i) {
+      const auto row = static_cast<std::int64_t>(i);
+      streams[i].h = h.narrow(0, row, 1).detach().clone();
+      streams[i].c = c.narrow(0, row, 1).detach().clone();
+      streams[i].next += span;
+    }
     loss_sum += loss.item<double>();
     ++loss_count;
     if (step % options.validate_every == 0 || step == options.steps) {
-      const double mse = MeanMse(m, val, M);
+      const double mse = StreamMse(m, val);
       result.steps.push_back(step);
       result.train_loss.push_back(loss_sum / loss_count);
       result.val_mse.push_back(mse);
-      if (mse < result.best_val_mse) {
+      if (mse < result.best_val_mse && (!has_nll || step > options.mse_steps)) {
         result.best_val_mse = mse;
         result.best_step = step;
         best = m.Snapshot();
@@ -244,8 +306,9 @@ TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& trai
   return result;
 }
 
-std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSequence& sequence) {
-  const int head = network.HeadIndex(sequence.platform);
+std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSequence& sequence, int head_index,
+                                           OnlineAdapter* record) {
+  const int head = head_index >= 0 ? head_index : network.HeadIndex(sequence.platform);
   const std::vector<float> input = SequenceInput(sequence);
   const std::size_t n = sequence.samples.size();
   std::vector<float> window(static_cast<std::size_t>(kChannels) * kN);
@@ -260,6 +323,7 @@ std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSe
     w.first_sample = a;
     w.prediction = network.Step(window.data(), head);
     w.label = WindowVelocityLabel(sequence, a);
+    if (record != nullptr) record->Record(window.data(), head, w.label);
     out.push_back(w);
   }
   return out;
@@ -292,8 +356,8 @@ SequenceFigures FiguresOf(const ImuSequence& sequence, const std::vector<WindowE
   return f;
 }
 
-SequenceFigures EvaluateSequence(InertialNetwork& network, const ImuSequence& sequence) {
-  return FiguresOf(sequence, StreamSequence(network, sequence));
+SequenceFigures EvaluateSequence(InertialNetwork& network, const ImuSequence& sequence, int head_index) {
+  return FiguresOf(sequence, StreamSequence(network, sequence, head_index));
 }
 
 SequenceFigures EvaluateConstantVelocity(const ImuSequence& sequence, const Eigen::Vector3d& v_B) {
@@ -334,10 +398,13 @@ struct OnlineAdapter::Impl {
   std::unique_ptr<torch::optim::Adam> adam;
   std::deque<AdaptItem> items;
   std::size_t capacity = 0;
+  std::mt19937_64 rng;
 };
 
-OnlineAdapter::OnlineAdapter(InertialNetwork& network, TrainableSet set, double learning_rate, std::size_t capacity)
+OnlineAdapter::OnlineAdapter(InertialNetwork& network, TrainableSet set, double learning_rate, std::size_t capacity,
+                             std::uint64_t seed)
     : impl_(std::make_unique<Impl>()) {
+  impl_->rng.seed(seed);
   if (set == TrainableSet::kLora && !network.has_lora()) {
     throw InputError("online adaptation: TrainableSet::kLora needs adapters (AddLora) first");
   }
@@ -365,11 +432,19 @@ std::size_t OnlineAdapter::size() const { return impl_->items.size(); }
 
 double OnlineAdapter::Step(int batch) {
   if (impl_->items.empty()) throw RunError("online adaptation: no recorded windows");
-  const std::size_t n = std::min(impl_->items.size(), static_cast<std::size_t>(std::max(1, batch)));
+  const std::size_t size = impl_->items.size();
+  const std::size_t n = std::min(size, static_cast<std::size_t>(std::max(1, batch)));
+  // Every window when they fit in the batch, else a uniform draw of `batch`
+  // distinct ones (a partial Fisher-Yates shuffle of the indices).
+  std::vector<std::size_t> order(size);
+  for (std::size_t i = 0; i < size; ++i) order[i] = i;
+  for (std::size_t i = 0; i < n && n < size; ++i) {
+    std::swap(order[i], order[std::uniform_int_distribution<std::size_t>(i, size - 1)(impl_->rng)]);
+  }
   std::vector<torch::Tensor> windows, hs, cs, labels;
   std::vector<std::int64_t> heads;
-  for (std::size_t i = impl_->items.size() - n; i < impl_->items.size(); ++i) {
-    const AdaptItem& it = impl_->items[i];
+  for (std::size_t k = 0; k < n; ++k) {
+    const AdaptItem& it = impl_->items[order[k]];
     windows.push_back(it.window);
     hs.push_back(it.h);
     cs.push_back(it.c);

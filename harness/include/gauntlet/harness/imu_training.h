@@ -51,6 +51,39 @@ struct ImuEvaluationRequest {
 // paper's learned-IMU table.
 nlohmann::json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table);
 
+// `gauntlet adapt-imu`: the paper's domain-adaptation and non-forgetting
+// experiment. A pretrained model meets an unseen platform through one of its
+// heads; it streams the target dataset's `train` split (at most
+// max_adapt_s of it, the data a robot gathers while its LiDAR is healthy,
+// labelled here by the truth) and adapts on those windows, once with LoRA
+// adapters (W0 frozen) and once by full fine-tuning, with the same
+// optimiser, learning rate and steps. Reported: the ATE and drift on the
+// target's `test` split and on the source dataset's validation and test
+// sequences of the head's platform, before and after each adaptation.
+struct AdaptationRequest {
+  std::filesystem::path model;           // pretrained weights
+  std::filesystem::path source_dir;      // the training dataset (source domain)
+  std::filesystem::path target_dir;      // the unseen domain: train (adaptation) and test splits
+  std::string head = "ugv";              // the head the unseen platform is given
+  double max_adapt_s = 60.0;             // s of target data adaptation may use
+  int rank = 4;
+  double alpha = 8.0;
+  int steps = 200;
+  int batch = 32;
+  double learning_rate = 1e-3;
+  std::uint64_t seed = 1;
+  // true: adapt as Train does, streams of M windows with the LSTM state
+  // carried (truncated BPTT), the weights kept at the best MSE on the
+  // adaptation data itself; false: OnlineAdapter steps over single windows
+  // with the states they were streamed with.
+  bool stateful = true;
+};
+
+// Returns {"source": [...], "target": [...], "rows": {pretrained, lora,
+// full: {target_ate_m, target_drift_pct, source_ate_m, source_change_pct,
+// trainable, wall_s}}} and the table in `table`.
+nlohmann::json AdaptationExperiment(const AdaptationRequest& request, std::string* table);
+
 // The card's path for a weights file: the same path with ".json".
 std::filesystem::path ModelCardPath(const std::filesystem::path& weights_path);
 

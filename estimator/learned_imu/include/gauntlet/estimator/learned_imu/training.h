@@ -1,15 +1,20 @@
 // Training, evaluation and online adaptation of the InertialNetwork.
 //
-// A training item is M consecutive windows of one sequence from a random
-// start sample, run through the LSTM from a zero state (truncated BPTT over
-// M = 10 windows, as the paper's "LSTM time steps"). Augmentation per item:
-// a random yaw about the body z axis applied to inputs and labels alike (as
-// if the body frame were mounted rotated about the vertical),
-// one uniform bias per channel for the whole item, and Gaussian white noise
-// per sample. Loss: the mean squared velocity error first, then after
-// `mse_steps` the Gaussian negative log-likelihood of DESIGN §4,
+// Training is stateful, as the network runs on line: `batch` streams each
+// walk one sequence from within its first window, M windows per step, with
+// the LSTM state carried from step to step and detached between steps
+// (truncated back-propagation through time over M = 10 windows, the paper's
+// "LSTM time steps"). A stream that reaches its sequence's end starts again
+// on another, drawn in proportion to length, from a zero state, as the
+// estimator starts at rest. Augmentation per stream: a random yaw about the
+// body z axis applied to inputs and labels alike (as if the body frame were
+// mounted rotated about the vertical) and one uniform bias per channel, both
+// fixed for the walk; Gaussian white noise per sample. Loss: the mean squared
+// velocity error first, then after `mse_steps` the Gaussian negative
+// log-likelihood of DESIGN §4,
 //   ½ (v − v̂)ᵀ Σ⁻¹ (v − v̂) + ½ ln|Σ|,  Σ = diag(exp(log_var)),
-// averaged over windows. Adam optimiser.
+// averaged over windows, for the variance (and for the velocity too with
+// nll_trains_mean; otherwise the MSE goes on training it). Adam optimiser.
 #pragma once
 
 #include <cstdint>
@@ -24,13 +29,23 @@ namespace gauntlet::estimator::learned_imu {
 
 struct TrainOptions {
   int steps = 2000;             // optimiser steps
-  int batch = 32;               // items per step
-  int sequence_windows = 10;    // M, windows per item
+  int batch = 32;               // streams
+  int sequence_windows = 10;    // M, windows per stream and step
   double learning_rate = 1e-3;  // Adam
-  int mse_steps = 1000;         // steps on the MSE loss before the NLL
+  int mse_steps = 1000;         // steps on the MSE loss before the NLL (>= steps: MSE only)
+  double nll_lr_scale = 0.1;    // the NLL phase's learning rate, relative
+  // In the NLL phase, whether the NLL also trains the velocity (TLIO's plain
+  // NLL) or only the variance while the MSE keeps training the velocity
+  // (the default: the plain NLL traded velocity accuracy for confidence on
+  // the training windows, docs/learned-inertial-odometry.md).
+  bool nll_trains_mean = false;
   TrainableSet trainable = TrainableSet::kAll;
   // Augmentation (zero disables each).
-  double yaw_range_deg = 180.0;  // yaw uniform in ±range (180: any heading, the paper's)
+  // Yaw uniform in ±range (180: any heading, the paper's augmentation). Off
+  // by default: a body frame turned by θ moves the label off the forward
+  // axis by v sin θ, which the IMU does not show while the robot drives
+  // straight, so it adds irreducible error (docs/learned-inertial-odometry.md).
+  double yaw_range_deg = 0.0;
   double gyro_noise = 0.005;    // rad/s, 1σ per sample
   double accel_noise = 0.05;    // m/s², 1σ per sample
   double gyro_bias = 0.005;     // rad/s, half-width of the uniform bias
@@ -48,23 +63,25 @@ struct TrainResult {
   std::vector<double> train_loss;    // mean training loss since the previous validation
   std::vector<double> val_mse;       // validation velocity MSE, (m/s)²
   double initial_val_mse = 0.0;      // before the first step
+  // The weights kept are those of the best validation; with an NLL phase,
+  // the best within it (so that the variance head is trained).
   double best_val_mse = 0.0;
-  int best_step = 0;                 // the weights kept are those of the best validation
+  int best_step = 0;
   double wall_s = 0.0;
 };
 
 // Trains `network` on `train` and keeps the weights of the best validation
 // MSE on `validation` (the paper's "best validation loss" model selection).
-// Every sequence must be at least M + 1 windows long; throws InputError
-// naming a shorter one, or a platform without a head.
+// Training sequences must be at least M + 1 windows long, validation ones
+// one window; throws InputError naming a shorter one, or a platform without
+// a head.
 TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& train,
                   const std::vector<ImuSequence>& validation, const TrainOptions& options);
 
-// The validation MSE of `network` over `sequences`: every non-overlapping
-// run of M windows from sample 0, no augmentation, zero initial state. The
-// network's streaming state is left untouched.
-double ValidationMse(InertialNetwork& network, const std::vector<ImuSequence>& sequences,
-                     int sequence_windows, int threads = 1);
+// The validation MSE of `network` over `sequences`: every window of each
+// sequence streamed whole from a zero state at its first sample, as on line;
+// no augmentation. The network's own streaming state is left untouched.
+double ValidationMse(InertialNetwork& network, const std::vector<ImuSequence>& sequences, int threads = 1);
 
 // One window of a streamed sequence.
 struct WindowEstimate {
@@ -73,9 +90,15 @@ struct WindowEstimate {
   Eigen::Vector3d label = Eigen::Vector3d::Zero();  // the true velocity (WindowVelocityLabel)
 };
 
+class OnlineAdapter;
+
 // Streams a whole sequence window by window from a reset state, as the
 // estimator does on line, and returns each window's prediction and label.
-std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSequence& sequence);
+// The head is the sequence platform's unless head_index >= 0 (a platform the
+// network has no head for, as an unseen domain). With `record`, each window
+// is also recorded with its label for adaptation.
+std::vector<WindowEstimate> StreamSequence(InertialNetwork& network, const ImuSequence& sequence,
+                                           int head_index = -1, OnlineAdapter* record = nullptr);
 
 // How well window velocities reproduce a sequence's path. The position is
 // integrated from the true start, window by window, with the attitude the
@@ -97,7 +120,7 @@ struct SequenceFigures {
 SequenceFigures FiguresOf(const ImuSequence& sequence, const std::vector<WindowEstimate>& windows);
 
 // StreamSequence, then FiguresOf.
-SequenceFigures EvaluateSequence(InertialNetwork& network, const ImuSequence& sequence);
+SequenceFigures EvaluateSequence(InertialNetwork& network, const ImuSequence& sequence, int head_index = -1);
 
 // The baseline that knows only the platform's typical speed: every window
 // predicts the constant body velocity v_B.
@@ -114,7 +137,7 @@ Eigen::Vector3d MeanWindowVelocity(const std::vector<ImuSequence>& sequences);
 class OnlineAdapter {
  public:
   OnlineAdapter(InertialNetwork& network, TrainableSet set, double learning_rate,
-                std::size_t capacity = 256);
+                std::size_t capacity = 256, std::uint64_t seed = 1);
   ~OnlineAdapter();
   OnlineAdapter(const OnlineAdapter&) = delete;
   OnlineAdapter& operator=(const OnlineAdapter&) = delete;
@@ -124,8 +147,12 @@ class OnlineAdapter {
   // most recent `capacity` windows.
   void Record(const float* window, int head, const Eigen::Vector3d& label);
   std::size_t size() const;
-  // One optimiser step on the NLL over the most recent `batch` windows;
+  // One optimiser step on the NLL over `batch` windows drawn uniformly
+  // without replacement from those recorded (all of them when they fit);
   // returns the loss before the step. Needs at least one recorded window.
+  // The LSTM states are those the windows were streamed with, before
+  // adaptation changed the weights: an approximation that keeps a step at
+  // one LSTM step per window.
   double Step(int batch);
 
  private:

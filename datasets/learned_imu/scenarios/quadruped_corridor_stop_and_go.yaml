@@ -1,0 +1,17 @@
+gauntlet: 1
+name: quadruped_corridor_stop_and_go
+description: >
+  Learned inertial odometry data (train): the quadruped in long_corridor, stop-and-go along the corridor at 1.3 m/s, a 2.5 s stop every 12 m.
+  The LiDAR-inertial odometry supplies the attitude and biases the network's
+  input is corrected with, as on line.
+seed: 1
+seeds: 1
+duration_s: 90
+world: long_corridor
+platform: quadruped
+route: {type: stop_and_go, start: [2, 0, 0], length_m: 300, speed_mps: 1.3, stop_every_m: 12, stop_s: 2.5}
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry}
