@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
   auto* dataset = app.add_subcommand("dataset", "generate the learned inertial odometry's data from a dataset file");
   dataset->add_option("dataset_file", dataset_file, "dataset file (gauntlet_dataset: 1)")->required();
   dataset->add_option("--out", out_dir, "output folder");
-  dataset->add_option("--threads", threads, "seeds run in parallel")->capture_default_str();
+  dataset->add_option("--threads", threads, "scenarios generated in parallel (the output does not depend on it)")->capture_default_str();
   dataset->add_flag("--no-progress", no_progress, "no progress output");
   bool hash_only = false;
   dataset->add_flag("--hash-only", hash_only, "print the generator hash (simulating only the probes) and stop");

@@ -2,13 +2,17 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <unistd.h>
-
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
+#include <mutex>
 #include <set>
-#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "gauntlet/harness/scenario_loader.h"
 
@@ -42,16 +46,41 @@ std::string Hex(std::uint64_t h) {
   return buf;
 }
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A scenario's folder name in a dataset: its name.
 std::string SequenceFile(const Scenario& scenario, std::uint64_t seed) {
   return scenario.name + "/" + std::to_string(seed) + ".csv";
+}
+
+// The probe's bytes: the platform's truth and its IMU's samples at 7
+// significant digits. The estimator's attitude and biases stay out: their
+// last bits follow the CPU (Embree picks its SIMD kernels, SSE to AVX-512,
+// at run time), and a hash must name the same data on every machine; the
+// estimator's configuration is in the resolved scenario. Seven digits are
+// far below any change of the physics or the IMU model (its noise alone
+// moves the fourth) and far above a last-bit difference of libm.
+std::string ProbeText(const li::ImuSequence& probe) {
+  std::string text;
+  char buf[32];
+  const auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.7g,", v == 0.0 ? 0.0 : v);  // -0 and 0 alike
+    text += buf;
+  };
+  const auto put3 = [&](const Eigen::Vector3d& v) {
+    for (int i = 0; i < 3; ++i) put(v(i));
+  };
+  put3(probe.X_BI.translation());
+  for (const li::SequenceSample& x : probe.samples) {
+    text += std::to_string(x.t) + ",";
+    put3(x.w_I);
+    put3(x.a_I);
+    put3(x.p_WB);
+    put(x.q_WB.w());
+    put(x.q_WB.x());
+    put(x.q_WB.y());
+    put(x.q_WB.z());
+    text += "\n";
+  }
+  return text;
 }
 
 }  // namespace
@@ -129,22 +158,14 @@ DatasetSpec LoadDatasetSpec(const fs::path& path, const Catalog& catalog) {
 std::string DatasetGeneratorHash(const DatasetSpec& spec, const Catalog& catalog) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   h = Fnv1a(h, kManifestSchema);
-  const fs::path probe_dir = fs::temp_directory_path() / ("gauntlet_probe_" + std::to_string(::getpid()));
-  fs::create_directories(probe_dir);
   for (const DatasetEntry& entry : spec.entries) {
     Scenario scenario = LoadScenario(entry.scenario_file, catalog);
     h = Fnv1a(h, entry.split);
     h = Fnv1a(h, ScenarioToJson(scenario).dump());
     scenario.seeds = 1;
     scenario.duration_s = std::min(scenario.duration_s, kProbeSeconds);
-    RunOptions options;
-    const auto sequences = RunImuSequences(scenario, options);
-    const fs::path csv = probe_dir / "probe.csv";
-    li::WriteSequenceCsv(csv, sequences.front());
-    h = Fnv1a(h, ReadAll(csv));
+    h = Fnv1a(h, ProbeText(RunImuSequences(scenario, RunOptions{}).front()));
   }
-  std::error_code ec;
-  fs::remove_all(probe_dir, ec);
   return Hex(h);
 }
 
@@ -160,23 +181,65 @@ json GenerateDataset(const DatasetSpec& spec, const Catalog& catalog, const fs::
   manifest["dataset_file"] = spec.file;
   manifest["generator_hash"] = DatasetGeneratorHash(spec, catalog);
   manifest["sequences"] = json::array();
-  for (const DatasetEntry& entry : spec.entries) {
-    const Scenario scenario = LoadScenario(entry.scenario_file, catalog);
-    const auto sequences = RunImuSequences(scenario, options);
-    for (std::size_t s = 0; s < sequences.size(); ++s) {
+  // The scenarios are independent, so they run options.threads at a time,
+  // each on one thread; the files and the manifest's order do not depend on
+  // the thread count.
+  const std::size_t n = spec.entries.size();
+  std::vector<Scenario> scenarios;
+  scenarios.reserve(n);
+  for (const DatasetEntry& entry : spec.entries) scenarios.push_back(LoadScenario(entry.scenario_file, catalog));
+  std::vector<std::vector<li::ImuSequence>> sequences(n);
+  const int workers = std::clamp(options.threads, 1, static_cast<int>(std::max<std::size_t>(n, 1)));
+  RunOptions per_entry = options;
+  if (workers > 1) {
+    per_entry.threads = 1;
+    per_entry.progress = false;  // one line per finished scenario instead
+  }
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> finished{0};
+  std::mutex error_mutex;
+  std::exception_ptr first_error;
+  auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        sequences[i] = RunImuSequences(scenarios[i], per_entry);
+        if (workers > 1 && options.progress) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          std::fprintf(stderr, "dataset: %zu/%zu %s\n", ++finished, n, scenarios[i].name.c_str());
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  if (workers == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < workers; ++t) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+  }
+  if (first_error) std::rethrow_exception(first_error);
+  for (std::size_t i = 0; i < n; ++i) {
+    const DatasetEntry& entry = spec.entries[i];
+    const Scenario& scenario = scenarios[i];
+    for (std::size_t s = 0; s < sequences[i].size(); ++s) {
       const std::uint64_t seed = scenario.seed + s;
       const std::string rel = SequenceFile(scenario, seed);
       fs::create_directories((partial / rel).parent_path());
-      li::WriteSequenceCsv(partial / rel, sequences[s]);
+      li::WriteSequenceCsv(partial / rel, sequences[i][s]);
       manifest["sequences"].push_back({{"file", rel},
                                        {"scenario", entry.scenario_file},
                                        {"platform", scenario.platform},
                                        {"world", scenario.world.name},
                                        {"split", entry.split},
                                        {"seed", seed},
-                                       {"samples", sequences[s].samples.size()},
+                                       {"samples", sequences[i][s].samples.size()},
                                        {"duration_s", scenario.duration_s}});
     }
+    sequences[i].clear();
   }
   {
     std::ofstream m(partial / "dataset.json");

@@ -2,7 +2,8 @@
 //  - RunImuSequences hands the estimator's attitude and biases (never the
 //    truth) to the network's input, at 200 Hz only;
 //  - dataset files are validated with file, line and rule; the generator
-//    hash is stable and moves when a scenario changes;
+//    hash is stable and moves when a scenario changes; scenarios generated
+//    in parallel write the same files as in series;
 //  - a tiny model trained for 200 steps on fixed-seed data from the harness
 //    cuts its validation loss by at least half, and training is
 //    deterministic.
@@ -12,6 +13,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "gauntlet/core/error.h"
 #include "gauntlet/estimator/learned_imu/training.h"
@@ -132,6 +134,37 @@ TEST(DatasetSpec, GeneratesAndReadsBackEveryRecordedBit) {
     ASSERT_EQ(back.validation[1].samples[j].q_WB_est.coeffs(), direct[1].samples[j].q_WB_est.coeffs()) << j;
   }
   fs::remove_all(out);
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(DatasetSpec, ScenariosInParallelWriteTheSameFilesAsInSeries) {
+  const fs::path p = WriteDataset(
+      "gauntlet_dataset: 1\nname: d\nsequences:\n  - {scenario: s.yaml, split: train}\n"
+      "  - {scenario: t.yaml, split: validation}\n  - {scenario: u.yaml, split: test}\n",
+      ScenarioText("s", 1, 2.0));
+  std::ofstream(p.parent_path() / "t.yaml") << ScenarioText("t", 2, 2.0);
+  std::ofstream(p.parent_path() / "u.yaml") << ScenarioText("u", 1, 3.0);
+  const DatasetSpec spec = LoadDatasetSpec(p, TheCatalog());
+  const fs::path series = fs::temp_directory_path() / "gauntlet_dataset_series";
+  const fs::path parallel = fs::temp_directory_path() / "gauntlet_dataset_parallel";
+  RunOptions two;
+  two.threads = 2;
+  const auto a = GenerateDataset(spec, TheCatalog(), series, {});
+  const auto b = GenerateDataset(spec, TheCatalog(), parallel, two);
+  EXPECT_EQ(a.dump(), b.dump());
+  ASSERT_EQ(a["sequences"].size(), 4u);  // s/1, t/1, t/2, u/1 in the file's order
+  EXPECT_EQ(a["sequences"][3]["split"], "test");
+  for (const auto& s : a["sequences"]) {
+    const std::string rel = s["file"].get<std::string>();
+    EXPECT_EQ(ReadFile(series / rel), ReadFile(parallel / rel)) << rel;
+    EXPECT_FALSE(ReadFile(series / rel).empty()) << rel;
+  }
+  fs::remove_all(series);
+  fs::remove_all(parallel);
 }
 
 li::TrainOptions TinyOptions(int steps) {
