@@ -168,6 +168,8 @@ int main(int argc, char** argv) {
   train->add_option("--hidden", network_config.hidden, "LSTM hidden size H")->capture_default_str();
   train->add_option("--validate-every", train_options.validate_every, "steps between validations")
       ->capture_default_str();
+  train->add_flag("--balance-platforms", train_options.balance_platforms,
+                  "streams draw each platform equally, then its sequences by length (default: sequences by length)");
   train->add_flag("--nll-trains-mean", train_options.nll_trains_mean,
                   "in the NLL phase the NLL also trains the velocity (default: the variance only)");
   train->add_option("--yaw-range", train_options.yaw_range_deg, "random yaw augmentation, ± degrees (0: off)")

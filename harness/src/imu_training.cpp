@@ -1,13 +1,14 @@
 #include "gauntlet/harness/imu_training.h"
 
+#include <array>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "gauntlet/core/log.h"
 
@@ -97,6 +98,7 @@ json TrainImuModel(const ImuTrainingRequest& request) {
                       {"mse_steps", options.mse_steps},
                       {"nll_lr_scale", options.nll_lr_scale},
                       {"nll_trains_mean", options.nll_trains_mean},
+                      {"balance_platforms", options.balance_platforms},
                       {"yaw_range_deg", options.yaw_range_deg},
                       {"gyro_noise", options.gyro_noise},
                       {"accel_noise", options.accel_noise},
@@ -139,11 +141,36 @@ json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) 
   std::vector<std::string> labels;
   for (const auto& m : models) labels.push_back(m.first);
   labels.push_back(kBaseline);
+  std::size_t name_w = std::string("sequence").size();
+  for (const auto& [split, seq] : sequences) name_w = std::max(name_w, seq->name.size() + split.size() + 3);
+  name_w += 2;
+  std::vector<std::size_t> cell_w;
+  for (const auto& l : labels) cell_w.push_back(std::max<std::size_t>(l.size() + 2, 16));
   std::ostringstream t;
-  t << std::left << std::setw(40) << "sequence" << std::setw(11) << "platform" << std::right << std::setw(9)
-    << "dist m";
-  for (const auto& l : labels) t << std::setw(22) << (l + " ATE m/drift%");
-  t << "\n";
+  const auto header = [&](const std::string& first) {
+    t << std::left << std::setw(static_cast<int>(name_w)) << first << std::setw(11) << "platform" << std::right
+      << std::setw(9) << "dist m";
+    for (std::size_t i = 0; i < labels.size(); ++i) t << std::setw(static_cast<int>(cell_w[i])) << labels[i];
+    t << "\n";
+  };
+  const auto cells = [&](const json& figures) {
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      std::ostringstream cell;
+      if (figures.contains(labels[i])) {
+        cell << std::fixed << std::setprecision(2) << figures[labels[i]]["ate_m"].get<double>() << " / "
+             << std::setprecision(1) << figures[labels[i]]["drift_pct"].get<double>();
+      } else {
+        cell << "-";
+      }
+      t << std::setw(static_cast<int>(cell_w[i])) << cell.str();
+    }
+    t << "\n";
+  };
+  t << "ATE m / end-point drift % of the distance, each sequence streamed whole from a zero state\n";
+  header("sequence");
+  // Per platform: the sums for the mean over its sequences.
+  std::map<std::string, std::map<std::string, std::array<double, 3>>> sums;  // ate, drift, count
+  std::map<std::string, double> platform_distance;
   for (const auto& [split, seq] : sequences) {
     json row = {{"sequence", seq->name}, {"platform", seq->platform}, {"split", split}};
     json figures = json::object();
@@ -161,23 +188,35 @@ json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) 
       figures[kBaseline] = {{"ate_m", f.ate_m}, {"drift_pct", f.drift_pct}, {"velocity_rmse_mps", f.velocity_rmse_mps}};
       any = f;
     }
+    for (const auto& [label, f] : figures.items()) {
+      auto& sum = sums[seq->platform][label];
+      sum[0] += f["ate_m"].get<double>();
+      sum[1] += f["drift_pct"].get<double>();
+      sum[2] += 1.0;
+    }
+    platform_distance[seq->platform] += any.distance_m;
     row["distance_m"] = any.distance_m;
     row["duration_s"] = any.duration_s;
     row["models"] = figures;
-    t << std::left << std::setw(40) << (seq->name + " (" + split + ")") << std::setw(11) << seq->platform << std::right
-      << std::setw(9) << std::fixed << std::setprecision(1) << any.distance_m;
-    for (const auto& l : labels) {
-      std::ostringstream cell;
-      if (figures.contains(l)) {
-        cell << std::fixed << std::setprecision(2) << figures[l]["ate_m"].get<double>() << " / " << std::setprecision(1)
-             << figures[l]["drift_pct"].get<double>();
-      } else {
-        cell << "-";
-      }
-      t << std::setw(22) << cell.str();
-    }
-    t << "\n";
+    t << std::left << std::setw(static_cast<int>(name_w)) << (seq->name + " (" + split + ")") << std::setw(11)
+      << seq->platform << std::right << std::setw(9) << std::fixed << std::setprecision(1) << any.distance_m;
+    cells(figures);
     out["sequences"].push_back(row);
+  }
+  // The paper's table: one column per method, one row per platform, the
+  // mean over that platform's sequences.
+  t << "\nmean over each platform's sequences\n";
+  header("platform");
+  out["platforms"] = json::object();
+  for (const auto& [platform, by_label] : sums) {
+    json figures = json::object();
+    for (const auto& [label, sum] : by_label) {
+      figures[label] = {{"ate_m", sum[0] / sum[2]}, {"drift_pct", sum[1] / sum[2]}, {"sequences", sum[2]}};
+    }
+    out["platforms"][platform] = {{"distance_m", platform_distance[platform]}, {"models", figures}};
+    t << std::left << std::setw(static_cast<int>(name_w)) << platform << std::setw(11) << "" << std::right
+      << std::setw(9) << std::fixed << std::setprecision(1) << platform_distance[platform];
+    cells(figures);
   }
   if (table != nullptr) *table = t.str();
   return out;
@@ -246,6 +285,7 @@ json AdaptationExperiment(const AdaptationRequest& request, std::string* table) 
   const auto [source0, source_drift0] = MeanFigures(base, source_seqs, head);
   out["rows"]["pretrained"] = {{"target_ate_m", target0},  {"target_drift_pct", target_drift0},
                                {"source_ate_m", source0},  {"source_change_pct", 0.0},
+                               {"source_ate_detached_m", source0}, {"source_change_detached_pct", 0.0},
                                {"trainable", 0},           {"wall_s", 0.0}};
   for (const bool lora : {true, false}) {
     li::InertialNetwork net = base.Clone();
@@ -274,18 +314,29 @@ json AdaptationExperiment(const AdaptationRequest& request, std::string* table) 
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     const auto [t_ate, t_drift] = MeanFigures(net, target_seqs, head);
     const auto [s_ate, s_drift] = MeanFigures(net, source_seqs, head);
+    // The source domain with the adapters detached (W0 alone, as a robot
+    // that keeps one adapter per domain runs there); full fine-tuning has
+    // nothing to detach.
+    double s_detached = s_ate;
+    if (lora) {
+      li::InertialNetwork detached = net.Clone();
+      detached.RemoveLora();
+      s_detached = MeanFigures(detached, source_seqs, head).first;
+    }
     out["rows"][lora ? "lora" : "full"] = {{"target_ate_m", t_ate},
                                            {"target_drift_pct", t_drift},
                                            {"source_ate_m", s_ate},
                                            {"source_change_pct", 100.0 * (s_ate - source0) / source0},
+                                           {"source_ate_detached_m", s_detached},
+                                           {"source_change_detached_pct", 100.0 * (s_detached - source0) / source0},
                                            {"trainable", net.TrainableCount(set)},
                                            {"wall_s", wall_s}};
   }
   if (table != nullptr) {
     std::ostringstream t;
     t << std::left << std::setw(22) << "model" << std::right << std::setw(14) << "target ATE m" << std::setw(14)
-      << "target drift%" << std::setw(14) << "source ATE m" << std::setw(16) << "source change%" << std::setw(12)
-      << "trainable" << "\n";
+      << "target drift%" << std::setw(14) << "source ATE m" << std::setw(16) << "source change%" << std::setw(20)
+      << "detached change%" << std::setw(12) << "trainable" << "\n";
     for (const char* row : {"pretrained", "lora", "full"}) {
       const json& r = out["rows"][row];
       const std::string label = std::string(row) == "lora"   ? "LoRA r=" + std::to_string(request.rank)
@@ -294,7 +345,8 @@ json AdaptationExperiment(const AdaptationRequest& request, std::string* table) 
       t << std::left << std::setw(22) << label << std::right << std::fixed << std::setprecision(3) << std::setw(14)
         << r["target_ate_m"].get<double>() << std::setprecision(2) << std::setw(14) << r["target_drift_pct"].get<double>()
         << std::setprecision(3) << std::setw(14) << r["source_ate_m"].get<double>() << std::setprecision(1)
-        << std::setw(16) << r["source_change_pct"].get<double>() << std::setw(12) << r["trainable"].get<std::int64_t>()
+        << std::setw(16) << r["source_change_pct"].get<double>() << std::setw(20)
+        << r["source_change_detached_pct"].get<double>() << std::setw(12) << r["trainable"].get<std::int64_t>()
         << "\n";
     }
     *table = t.str();

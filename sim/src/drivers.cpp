@@ -271,8 +271,11 @@ class QuadrotorDriver final : public Driver {
     constexpr double kp = 6.0, kd = 4.5, kr = 60.0, kw = 14.0;
     const Eigen::Vector3d e_p = s.p_W - ref_.p();
     const Eigen::Vector3d e_v = s.v_W - ref_.v();
+    // The reference's rotor drag is fed forward (Faessler et al., Eq. (14)),
+    // so the drag does not become a tracking lag.
     const Eigen::Vector3d F =
-        mass_ * (-kp * e_p - kd * e_v + ref_.a() + Eigen::Vector3d(0.0, 0.0, kGravity));
+        mass_ * (-kp * e_p - kd * e_v + ref_.a() + Eigen::Vector3d(0.0, 0.0, kGravity)) -
+        RotorDrag(s.R_WB, ref_.v());
     const Eigen::Vector3d b3 = F.normalized();
     const Eigen::Vector3d b1c(std::cos(ref_.yaw()), std::sin(ref_.yaw()), 0.0);
     const Eigen::Vector3d b2 = b3.cross(b1c).normalized();
@@ -288,6 +291,12 @@ class QuadrotorDriver final : public Driver {
     const double thrust = F.dot(R.col(2));
     const Eigen::Vector4d u = mixer_ * Eigen::Vector4d(thrust, M.x(), M.y(), M.z());
     for (int i = 0; i < 4; ++i) d->ctrl[rotor_[i]] = std::clamp(u[i], 0.0, max_thrust_[i]);
+    // The rotors' drag acts on the airframe at its centre of mass.
+    const Eigen::Vector3d drag_W = RotorDrag(R, s.v_W);
+    for (int i = 0; i < 3; ++i) {
+      d->xfrc_applied[6 * base_ + i] = drag_W[i];
+      d->xfrc_applied[6 * base_ + 3 + i] = 0.0;
+    }
   }
 
   double TrackingError(const mjModel* /*m*/, const mjData* d) const override {
@@ -296,6 +305,20 @@ class QuadrotorDriver final : public Driver {
   double MaxTrackingError() const override { return 1.0; }
 
  private:
+  // Rotor drag (Faessler, Franchi and Scaramuzza, "Differential Flatness of
+  // Quadrotor Dynamics Subject to Rotor Drag", RA-L 2018, Eq. (2)): the
+  // blades' induced and profile drag, linear in the velocity in the rotor
+  // plane, F = −m R D Rᵀ v with D = diag(d_x, d_y, 0). It is why a
+  // multirotor's accelerometer feels its airspeed (−d v in the body x-y
+  // plane, 0.4 m/s² at 1 m/s): without it steady flight at any speed reads
+  // exactly as hover. D is of the order that paper identifies on its
+  // quadrotor.
+  Eigen::Vector3d RotorDrag(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& v_W) const {
+    constexpr double kDragX = 0.4, kDragY = 0.4;  // 1/s
+    const Eigen::Vector3d v_B = R_WB.transpose() * v_W;
+    return -mass_ * (R_WB * Eigen::Vector3d(kDragX * v_B.x(), kDragY * v_B.y(), 0.0));
+  }
+
   int base_;
   SmoothReference ref_;
   double mass_ = 0.0;
@@ -306,8 +329,13 @@ class QuadrotorDriver final : public Driver {
 };
 
 // handheld: the rig is carried at chest height by a walking person; the
-// hand's wrench follows the route with the vertical bob at the step
-// frequency and the lateral sway at the stride frequency of a human gait.
+// hand's wrench follows the route with the motion of a human gait at the
+// walking speed v: a vertical bob and a forward surge at the step frequency,
+// a lateral sway at the stride frequency (half of it). The cadence rises
+// with the speed, about linearly over normal walking, f = 0.9 + 0.7 v steps
+// per second (1.6 at 1 m/s, 1.9 at 1.4 m/s, 2.0 at 1.6 m/s), and the bob
+// with the step length v / f; this is what lets pedestrian dead reckoning
+// and learned inertial odometry read the speed from the IMU.
 class HandheldDriver final : public Driver {
  public:
   HandheldDriver(const mjModel* m, int base, const Path& path)
@@ -316,21 +344,31 @@ class HandheldDriver final : public Driver {
     J_ = BodyInertia(m, base);
   }
 
-  void Control(const mjModel* m, mjData* d, double t_s, double dt_s) override {
+  void Control(const mjModel* m, mjData* d, double /*t_s*/, double dt_s) override {
     ref_.Advance(dt_s);
-    constexpr double kStepHz = 1.8;     // steps per second of a walking person
-    constexpr double kBobM = 0.025;     // vertical amplitude, m
-    constexpr double kSwayM = 0.02;     // lateral amplitude, m
-    const double gait = std::clamp(ref_.follower().speed() / 0.6, 0.0, 1.0);
-    const double w = 2.0 * kPi * kStepHz;
-    const double phi = w * t_s;
+    constexpr double kBobPerStepLength = 0.035;  // vertical amplitude per metre of step (2.5 cm at 0.7 m)
+    constexpr double kSurge = 0.05;              // forward velocity swing, fraction of v
+    constexpr double kSwayM = 0.02;              // lateral amplitude, m
+    const double speed = ref_.follower().speed();
+    const double step_hz = 0.9 + 0.7 * speed;
+    const double w = 2.0 * kPi * step_hz;
+    phase_ = std::fmod(phase_ + w * dt_s, 4.0 * kPi);  // two steps: one stride
+    const double phi = phase_;
+    const double bob = kBobPerStepLength * speed / step_hz;
+    const double surge = kSurge * speed / w;  // position amplitude of the swing
+    const double gait = std::clamp(speed / 0.3, 0.0, 1.0);  // the sway fades out at a standstill
     const double yaw = ref_.yaw();
+    const Eigen::Vector3d forward(std::cos(yaw), std::sin(yaw), 0.0);
     const Eigen::Vector3d lateral(-std::sin(yaw), std::cos(yaw), 0.0);
     Eigen::Vector3d p = ref_.p(), v = ref_.v(), a = ref_.a();
-    // Bob: z = A sin(w t); sway: y = A sin(w t / 2) (derivatives analytic, gait held).
-    p.z() += gait * kBobM * std::sin(phi);
-    v.z() += gait * kBobM * w * std::cos(phi);
-    a.z() += -gait * kBobM * w * w * std::sin(phi);
+    // Bob z = A sin φ, surge x = S sin φ, sway y = B sin(φ / 2), with φ' = w
+    // (derivatives analytic, the gait held over a step).
+    p.z() += bob * std::sin(phi);
+    v.z() += bob * w * std::cos(phi);
+    a.z() += -bob * w * w * std::sin(phi);
+    p += surge * std::sin(phi) * forward;
+    v += surge * w * std::cos(phi) * forward;
+    a += -surge * w * w * std::sin(phi) * forward;
     p += gait * kSwayM * std::sin(0.5 * phi) * lateral;
     v += gait * kSwayM * 0.5 * w * std::cos(0.5 * phi) * lateral;
     a += -gait * kSwayM * 0.25 * w * w * std::sin(0.5 * phi) * lateral;
@@ -354,6 +392,7 @@ class HandheldDriver final : public Driver {
   double mass_ = 0.0;
   Eigen::Matrix3d J_;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  double phase_ = 0.0;  // gait phase, rad, over one stride
 };
 
 // quadruped: a trot gait on position-servoed legs (planar two-link inverse

@@ -100,6 +100,10 @@ TEST(BodyFrameInput, ARobotAtRestReadsZeroLinearAcceleration) {
   EXPECT_NEAR(out[1], -0.25, 1e-6);
   EXPECT_NEAR(out[2], 1.0, 1e-6);
   for (int i = 3; i < 6; ++i) EXPECT_NEAR(out[i], 0.0, 1e-5) << "channel " << i;
+  // The gravity direction in the body: R_WBᵀ (0 0 −1), unit, from the
+  // estimator's attitude (float rounding of unit values: 1e-6).
+  const Eigen::Vector3d g_B = R_WB.transpose() * Eigen::Vector3d(0, 0, -1);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(out[6 + i], g_B(i), 1e-6) << "channel " << 6 + i;
 }
 
 TEST(WindowVelocityLabel, IsTheDisplacementInTheStartBodyFrameOverTheWindow) {
@@ -168,9 +172,10 @@ TEST(SequenceCsv, BadRowsNameFileAndLine) {
 
 TEST(InertialNetwork, HasTheDocumentedShapeAndNoHeadForAnUnknownPlatform) {
   InertialNetwork net(SmallConfig());
-  // By hand from the layer list in inertial_network.h (C = 8, H = 16, 2 heads):
+  // By hand from the layer list in inertial_network.h (9 input channels,
+  // C = 8, H = 16, 2 heads):
   const std::int64_t C = 8, H = 16;
-  const std::int64_t stem = C * 6 * 7 + C;
+  const std::int64_t stem = C * 9 * 7 + C;
   const std::int64_t block1 = 2 * (C * C * 3 + C);
   const std::int64_t block2 = (2 * C * C * 3 + 2 * C) + (2 * C * 2 * C * 3 + 2 * C) + (2 * C * C + 2 * C);
   const std::int64_t block3 = 2 * (2 * C * 2 * C * 3 + 2 * C) + (2 * C * 2 * C + 2 * C);  // + projection (stride 2)
@@ -189,7 +194,7 @@ TEST(InertialNetwork, LoraHoldsRTimesDPlusKParametersPerWeight) {
   // Σ r (d + k) over every weight: d its output size, k its input size (in × kernel).
   const std::int64_t C = 8, H = 16;
   const std::vector<std::pair<std::int64_t, std::int64_t>> dk = {
-      {C, 6 * 7},                                                // stem
+      {C, 9 * 7},                                                // stem (9 input channels)
       {C, C * 3},         {C, C * 3},                            // block1
       {2 * C, C * 3},     {2 * C, 2 * C * 3}, {2 * C, C},        // block2 + projection
       {2 * C, 2 * C * 3}, {2 * C, 2 * C * 3}, {2 * C, 2 * C},    // block3 + projection
@@ -236,6 +241,22 @@ TEST(OnlineAdapter, LoraAdaptationLearnsAndLeavesW0Untouched) {
   EXPECT_EQ(net.BaseWeights(), w0);  // every base weight and bias, exactly
   // The adapters do learn: the loss on the recorded windows falls.
   EXPECT_LT(losses.back(), 0.5 * losses.front());
+}
+
+TEST(OnlineAdapter, RemovingTheAdaptersAfterAdaptationGivesTheBaseModelBitForBit) {
+  InertialNetwork base(SmallConfig());
+  InertialNetwork net = base.Clone();
+  net.AddLora(2, 4.0, 5);
+  Adapt(net, TrainableSet::kLora);
+  net.RemoveLora();
+  EXPECT_FALSE(net.has_lora());
+  std::mt19937 rng(6);
+  base.ResetState();
+  net.ResetState();
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<float> w = RandomWindow(rng);
+    EXPECT_TRUE(SameBits(base.Step(w.data(), 1), net.Step(w.data(), 1))) << "window " << k;
+  }
 }
 
 TEST(OnlineAdapter, FullFineTuningMovesW0) {

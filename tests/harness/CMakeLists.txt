@@ -52,3 +52,26 @@ if(TARGET gauntlet_harness)
     SOURCES learned_imu_data_test.cpp
     LIBS gauntlet_harness)
 endif()
+
+# The shipped learned-IMU weights: their card's generator hash against the
+# dataset file's current one (stale weights), and their shape.
+if(TARGET gauntlet_harness)
+  gauntlet_test(harness_learned_imu_model_test
+    SOURCES learned_imu_model_test.cpp
+    LIBS gauntlet_harness nlohmann_json::nlohmann_json)
+endif()
+
+# The paper's learned-IMU claims on the shipped weights: shared against
+# single-platform models, against constant speed on held-out stop-and-go,
+# and LoRA against full fine-tuning on the unseen atv. One process, since
+# its tests share the data it generates (about 50 min of simulated driving
+# with the LiDAR-inertial odometry): about 8 min on 2 cores, so `long`.
+if(TARGET gauntlet_harness)
+  add_executable(harness_learned_imu_claims_test learned_imu_claims_test.cpp)
+  target_link_libraries(harness_learned_imu_claims_test PRIVATE gauntlet_harness nlohmann_json::nlohmann_json
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(harness_learned_imu_claims_test PRIVATE GAUNTLET_SOURCE_ROOT="${GAUNTLET_SOURCE_ROOT}")
+  gauntlet_warnings(harness_learned_imu_claims_test)
+  add_test(NAME harness.learned_imu_claims COMMAND harness_learned_imu_claims_test)
+  set_tests_properties(harness.learned_imu_claims PROPERTIES LABELS "long" PROCESSORS 2)
+endif()

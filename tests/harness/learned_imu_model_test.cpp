@@ -7,6 +7,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -28,18 +30,30 @@ nlohmann::json ReadCard(const std::string& name) {
   return nlohmann::json::parse(in);
 }
 
+// The generator hash of a dataset file (relative to the source root), once
+// per file for the whole binary: it simulates every scenario's probe.
+const std::string& HashNow(const std::string& dataset_file) {
+  static std::map<std::string, std::string> hashes;
+  auto it = hashes.find(dataset_file);
+  if (it == hashes.end()) {
+    const Catalog catalog = BuildCatalog();
+    it = hashes.emplace(dataset_file, DatasetGeneratorHash(LoadDatasetSpec(kRoot / dataset_file, catalog), catalog))
+             .first;
+  }
+  return it->second;
+}
+
 class ShippedModel : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedModel, CardMatchesTheDataGenerator) {
   const nlohmann::json card = ReadCard(GetParam());
   const std::string dataset_file = card["dataset"]["dataset_file"].get<std::string>();
-  const Catalog catalog = BuildCatalog();
-  const std::string now = DatasetGeneratorHash(LoadDatasetSpec(kRoot / dataset_file, catalog), catalog);
+  const std::string& now = HashNow(dataset_file);
   const std::string trained = card["dataset"]["generator_hash"].get<std::string>();
   EXPECT_EQ(now, trained) << "stale weights: " << (kModels / card["weights"].get<std::string>()).string()
                           << " were trained on data of generator hash " << trained << ", but " << dataset_file
                           << " now generates data of hash " << now
-                          << " (a scenario, the physics, the IMU model or the attitude source changed). "
+                          << " (a scenario, a world, the physics, a driver or the IMU model changed). "
                              "Regenerate and retrain with the card's command after `gauntlet dataset "
                           << dataset_file << " --out DIR`: " << card["command"].get<std::string>();
 }
@@ -54,7 +68,10 @@ TEST_P(ShippedModel, LoadsWithTheCardsNetwork) {
   EXPECT_FALSE(net.has_lora());
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, ShippedModel, ::testing::Values("shared"));
+// The shared model the estimator loads by default, and one model per
+// platform, trained on that platform's data alone, for comparison.
+INSTANTIATE_TEST_SUITE_P(Models, ShippedModel,
+                         ::testing::Values("shared", "ugv", "quadrotor", "quadruped", "handheld"));
 
 }  // namespace
 }  // namespace gauntlet::harness

@@ -304,10 +304,12 @@ TEST_P(SteadyCircleTest, MeanSpecificForceIsCentripetalAndYawRateIsSpeedOverRadi
   const WorldInfo world = LoadWorldInfo("calibration_box");
   Eigen::Vector3d centre = 0.5 * (world.bounds_min + world.bounds_max);
   centre.z() = 0.0;  // the floor
-  constexpr double kRadiusM = 2.5, kSpeedMps = 0.8;
+  // At 1 m/s the handheld walks 1.6 steps/s (0.9 + 0.7 v): the 10 s mean
+  // holds 16 whole steps and 8 whole strides, so its gait averages out.
+  constexpr double kRadiusM = 2.5, kSpeedMps = 1.0;
   const Recording r = Drive(GetParam(), Circle(centre, kRadiusM, kSpeedMps, 72), true, 16.0);
-  // Steady after 6 s: the reference reaches 0.8 m/s within 1.3 s and its
-  // filters settle within a few seconds. The mean runs over 10 s (half a lap).
+  // Steady after 6 s: the reference reaches 1 m/s within 1.6 s and its
+  // filters settle within a few seconds. The mean runs over 10 s (0.64 lap).
   const int first = static_cast<int>(std::lround(6.0 / r.dt_s));
   double radial = 0.0, tangential = 0.0, vertical = 0.0, r_I = 0.0, yaw_rate = 0.0;
   double omega_truth = 0.0;  // rad, heading turned through, from the truth poses
@@ -340,28 +342,28 @@ TEST_P(SteadyCircleTest, MeanSpecificForceIsCentripetalAndYawRateIsSpeedOverRadi
   yaw_rate /= n;
   omega_truth /= (n - 1) * r.dt_s;
   // ω from the attitude the platform actually turned through (truth poses):
-  // the drivers hold the commanded v / R = 0.32 rad/s only to their tracking
+  // the drivers hold the commanded v / R = 0.4 rad/s only to their tracking
   // accuracy (the legged trunk turns about 1 % slower), and the closed form
   // is about the IMU, not the controller.
   ASSERT_NEAR(omega_truth, kSpeedMps / kRadiusM, 0.02 * kSpeedMps / kRadiusM);
   const double omega = omega_truth;
   const double centripetal = omega * omega * r_I;
   // The IMU sits 0.3 m left of the body origin, towards the centre: ω² r_I
-  // and ω² r_B differ by 13 %. Measured |radial / ω² r_I - 1| is 0.4 %
-  // (ugv) and 0.1 % (quadrotor), from the polygon (its perimeter is 0.03 %
+  // and ω² r_B differ by 13 %. Measured |radial / ω² r_I - 1| is 0.7 %
+  // (ugv), 0.05 % (quadrotor) and 0.2 % (handheld), from the polygon (its perimeter is 0.03 %
   // short of the circle's), speed regulation ripple at the corners and the
   // radius wander; bound 2 %.
   EXPECT_NEAR(radial / centripetal, 1.0, 0.02) << "radial " << radial << " m/s², r_I " << r_I << " m";
   // Pointing to the centre: the mean along-track force is Δv / 10 s of the
-  // speed ripple, measured below 1.5e-3 m/s² (0.4°); bound 3° of direction.
+  // speed ripple, measured below 1e-3 m/s² (0.14°); bound 3° of direction.
   EXPECT_LE(std::abs(tangential), std::tan(3.0 * std::numbers::pi / 180.0) * centripetal)
       << "along-track " << tangential << " m/s²";
   // No vertical acceleration on average: the mean vertical specific force
-  // is g. Measured within 1.4e-3 m/s² (ugv, contact chatter) and 8e-5
-  // (quadrotor) of g; bound 1e-3 g.
+  // is g. Measured within 9e-5 m/s² (ugv, contact chatter), 1e-5
+  // (quadrotor) and 1e-6 (handheld) of g; bound 1e-3 g.
   EXPECT_NEAR(vertical, kGravity, 1e-3 * kGravity);
-  // Yaw rate: measured within 5e-4 of v / R (the polygon adds 3e-4, the
-  // rest is the speed ripple); bound 0.5 %.
+  // Yaw rate: measured within 3e-5 of the turned-through rate (the polygon
+  // and the speed ripple); bound 0.5 %.
   EXPECT_NEAR(yaw_rate / omega, 1.0, 5e-3) << "yaw rate " << yaw_rate << " rad/s";
 }
 
@@ -370,6 +372,43 @@ TEST_P(SteadyCircleTest, MeanSpecificForceIsCentripetalAndYawRateIsSpeedOverRadi
 // closed form does not apply; its IMU is checked step by step above.
 INSTANTIATE_TEST_SUITE_P(SmoothPlatforms, SteadyCircleTest, ::testing::Values("ugv", "quadrotor", "handheld"),
                          PlatformName);
+
+// Rotor drag (Faessler et al., RA-L 2018): the thrust is along body z, so
+// in the body's x-y plane the accelerometer feels the drag alone,
+// f_B,xy = −D v_B,xy with D = 0.4 s⁻¹ (the quadrotor driver's), and in
+// steady flight the airframe pitches forward until the thrust holds it:
+// tan θ = D v / g. Straight across the room at 0.8 m/s, steady from 4 s
+// to 8 s (the reference settles in about 2 s, the stop begins at 9 s).
+TEST(QuadrotorRotorDrag, BodyAccelerometerFeelsMinusDTimesTheAirspeedAndTheAirframeTilts) {
+  constexpr double kSpeedMps = 0.8, kDrag = 0.4;
+  const Recording r = Drive("quadrotor", {{Eigen::Vector3d(-4.5, 0.0, 0.0), kSpeedMps, 0.0},
+                                          {Eigen::Vector3d(4.5, 0.0, 0.0), kSpeedMps, 0.0}},
+                            false, 8.0);
+  const int first = static_cast<int>(std::lround(4.0 / r.dt_s));
+  double f_x = 0.0, v_x = 0.0, pitch = 0.0;
+  int n = 0;
+  for (int k = first; k < r.size(); ++k) {
+    const Eigen::Matrix3d R_WB = r.at(k).truth.X_WB.linear();
+    const Eigen::Vector3d v_B = R_WB.transpose() * r.at(k).truth.v_WB_W;
+    // The IMU is not rotated in the body; its lever arm adds ω × (ω × r),
+    // zero on a straight line.
+    f_x += (r.X_BI.linear() * r.at(k).f_I).x();
+    v_x += v_B.x();
+    pitch += RollPitchYaw(R_WB).y();
+    ++n;
+  }
+  f_x /= n;
+  v_x /= n;
+  pitch /= n;
+  ASSERT_NEAR(v_x, kSpeedMps, 0.02 * kSpeedMps);  // steady at the commanded speed
+  // The mean along-track acceleration over the window is the speed ripple,
+  // below 1e-3 m/s² against D v = 0.32 m/s² (measured: f_x within 0.1 % of
+  // −D v); bound 3 %.
+  EXPECT_NEAR(f_x, -kDrag * v_x, 0.03 * kDrag * v_x) << "f_x " << f_x << " m/s², v_x " << v_x << " m/s";
+  // Nose down (positive pitch about body y in this ZYX convention) by
+  // atan(D v / g) = 1.87°; bound 3 %.
+  EXPECT_NEAR(pitch, std::atan(kDrag * v_x / kGravity), 0.03 * std::atan(kDrag * v_x / kGravity)) << pitch;
+}
 
 }  // namespace
 }  // namespace gauntlet::sim

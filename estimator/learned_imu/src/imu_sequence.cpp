@@ -24,12 +24,15 @@ std::string Exact(double v) {
 
 }  // namespace
 
-void BodyFrameInput(const SequenceSample& s, const Eigen::Matrix3d& R_BI, float* out6) {
+void BodyFrameInput(const SequenceSample& s, const Eigen::Matrix3d& R_BI, float* out) {
+  const Eigen::Vector3d g_B = s.q_WB_est.toRotationMatrix().transpose() * GravityW();
   const Eigen::Vector3d w_B = R_BI * (s.w_I - s.b_g_I);
-  const Eigen::Vector3d a_B = R_BI * (s.a_I - s.b_a_I) + s.q_WB_est.toRotationMatrix().transpose() * GravityW();
+  const Eigen::Vector3d a_B = R_BI * (s.a_I - s.b_a_I) + g_B;
+  const Eigen::Vector3d g_dir_B = g_B.normalized();
   for (int i = 0; i < 3; ++i) {
-    out6[i] = static_cast<float>(w_B(i));
-    out6[3 + i] = static_cast<float>(a_B(i));
+    out[i] = static_cast<float>(w_B(i));
+    out[3 + i] = static_cast<float>(a_B(i));
+    out[6 + i] = static_cast<float>(g_dir_B(i));
   }
 }
 

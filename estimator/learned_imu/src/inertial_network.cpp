@@ -65,7 +65,7 @@ torch::Tensor Layer::Forward(const torch::Tensor& x) const {
 }
 
 torch::Tensor ScaleInput(const torch::Tensor& x) {
-  static const torch::Tensor scale = torch::tensor({1.0f, 1.0f, 1.0f, 0.25f, 0.25f, 0.25f}).view({1, kChannels, 1});
+  static const torch::Tensor scale = torch::tensor({1.0f, 1.0f, 1.0f, 0.25f, 0.25f, 0.25f, 1.0f, 1.0f, 1.0f}).view({1, kChannels, 1});
   return x * scale;
 }
 
@@ -247,6 +247,16 @@ void InertialNetwork::MergeLora() {
   impl_->lora_alpha = 0.0;
 }
 
+void InertialNetwork::RemoveLora() {
+  for (Layer& l : impl_->layers) {
+    l.lora_A = torch::Tensor();
+    l.lora_B = torch::Tensor();
+    l.lora_scale = 0.0;
+  }
+  impl_->lora_rank = 0;
+  impl_->lora_alpha = 0.0;
+}
+
 std::int64_t InertialNetwork::TrainableCount(TrainableSet set) const {
   std::int64_t n = 0;
   for (const Layer& l : impl_->layers) {
@@ -311,7 +321,7 @@ void InertialNetwork::ResetState() {
 void InertialNetwork::Save(const std::filesystem::path& path) const {
   torch::serialize::OutputArchive archive;
   const Impl& m = *impl_;
-  archive.write("format", c10::IValue(std::string("gauntlet.inertial_network/1")));
+  archive.write("format", c10::IValue(std::string("gauntlet.inertial_network/2")));
   archive.write("channels", c10::IValue(static_cast<std::int64_t>(m.config.channels)));
   archive.write("hidden", c10::IValue(static_cast<std::int64_t>(m.config.hidden)));
   archive.write("heads", c10::IValue(JoinHeads(m.config.heads)));
@@ -340,8 +350,8 @@ InertialNetwork InertialNetwork::Load(const std::filesystem::path& path) {
     archive.load_from(path.string());
     c10::IValue v;
     archive.read("format", v);
-    if (!v.isString() || v.toStringRef() != "gauntlet.inertial_network/1") {
-      throw InputError(path.string() + ": not a gauntlet.inertial_network/1 file");
+    if (!v.isString() || v.toStringRef() != "gauntlet.inertial_network/2") {
+      throw InputError(path.string() + ": not a gauntlet.inertial_network/2 file");
     }
     NetworkConfig config;
     archive.read("channels", v);

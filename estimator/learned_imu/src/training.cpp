@@ -5,7 +5,9 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 #include <random>
+#include <string>
 
 #include "gauntlet/core/error.h"
 #include "network_impl.h"
@@ -16,11 +18,11 @@ namespace {
 
 constexpr std::size_t kN = kWindowSamples;
 
-// A sequence ready for training: its input as a (6, n) tensor and its labels
+// A sequence ready for training: its input as a (kChannels, n) tensor and its labels
 // computed on demand.
 struct PreparedSequence {
   const ImuSequence* sequence = nullptr;
-  torch::Tensor input;  // (6, n) float
+  torch::Tensor input;  // (kChannels, n) float
   int head = 0;
 };
 
@@ -67,7 +69,7 @@ torch::Tensor MseLoss(const torch::Tensor& out, const torch::Tensor& label) {
   return (e * e).sum(1).mean();
 }
 
-// Items of M windows: inputs (B, M, 6, N), labels (B, M, 3), heads (B).
+// Items of M windows: inputs (B, M, kChannels, N), labels (B, M, 3), heads (B).
 struct Batch {
   torch::Tensor input, label, head;
 };
@@ -127,7 +129,8 @@ struct Stream {
 };
 
 // Augmentation in place: each item's yaw about body z for inputs (channels
-// 0-1 and 3-4) and labels, its bias per channel, and white noise.
+// 0-1, 3-4 and 6-7) and labels, its bias on the rates and accelerations, and
+// white noise on them (the gravity direction is the estimator's, unchanged).
 void Augment(Batch& b, const std::vector<Stream>& streams, const TrainOptions& o, at::Generator& gen) {
   const std::int64_t B = b.input.size(0);
   std::vector<float> cs, sn, bias;
@@ -143,12 +146,15 @@ void Augment(Batch& b, const std::vector<Stream>& streams, const TrainOptions& o
     t.select(2, first).copy_(cc * x - ss * y);
     t.select(2, first + 1).copy_(ss * x + cc * y);
   };
-  for (int first : {0, 3}) rotate(b.input, first, {B, 1, 1});
+  for (int first : {0, 3, 6}) rotate(b.input, first, {B, 1, 1});
   rotate(b.label, 0, {B, 1});
   b.input += torch::from_blob(bias.data(), {B, 1, kChannels, 1}, torch::kFloat32).clone();
   const float noise_sd[kChannels] = {static_cast<float>(o.gyro_noise), static_cast<float>(o.gyro_noise),
                                      static_cast<float>(o.gyro_noise), static_cast<float>(o.accel_noise),
-                                     static_cast<float>(o.accel_noise), static_cast<float>(o.accel_noise)};
+                                     static_cast<float>(o.accel_noise), static_cast<float>(o.accel_noise),
+                                     0.0f,
+                                     0.0f,
+                                     0.0f};
   const torch::Tensor sd = torch::from_blob(const_cast<float*>(noise_sd), {1, 1, kChannels, 1}, torch::kFloat32).clone();
   b.input += torch::randn(b.input.sizes(), gen) * sd;
 }
@@ -212,9 +218,15 @@ TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& trai
   InertialNetwork::Impl& m = network.impl();
   const int H = m.config.hidden;
 
-  // Streams pick sequences in proportion to their length.
+  // Streams pick sequences in proportion to their length, within their
+  // platform when the platforms are balanced (each platform's total weight 1).
+  std::map<std::string, double> platform_length;
+  for (const auto& p : data) platform_length[p.sequence->platform] += static_cast<double>(p.sequence->samples.size());
   std::vector<double> lengths;
-  for (const auto& p : data) lengths.push_back(static_cast<double>(p.sequence->samples.size()));
+  for (const auto& p : data) {
+    const double n = static_cast<double>(p.sequence->samples.size());
+    lengths.push_back(options.balance_platforms ? n / platform_length[p.sequence->platform] : n);
+  }
   std::discrete_distribution<std::size_t> pick_sequence(lengths.begin(), lengths.end());
   std::mt19937_64 rng(options.seed);
   at::Generator gen = at::detail::createCPUGenerator(options.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -226,7 +238,7 @@ TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& trai
     s.cos_yaw = static_cast<float>(std::cos(yaw));
     s.sin_yaw = static_cast<float>(std::sin(yaw));
     for (int ch = 0; ch < kChannels; ++ch) {
-      const double half = ch < 3 ? options.gyro_bias : options.accel_bias;
+      const double half = ch < 3 ? options.gyro_bias : ch < 6 ? options.accel_bias : 0.0;
       s.bias[static_cast<std::size_t>(ch)] =
           half > 0.0 ? static_cast<float>(std::uniform_real_distribution<double>(-half, half)(rng)) : 0.0f;
     }
@@ -386,7 +398,7 @@ Eigen::Vector3d MeanWindowVelocity(const std::vector<ImuSequence>& sequences) {
 
 // One recorded window for adaptation.
 struct AdaptItem {
-  torch::Tensor window;  // (6, N)
+  torch::Tensor window;  // (kChannels, N)
   torch::Tensor h, c;    // (1, H) state the window was streamed from
   std::int64_t head = 0;
   torch::Tensor label;   // (3)

@@ -46,9 +46,11 @@ struct ImuEvaluationRequest {
 // platform's mean training velocity), streamed over every sequence of the
 // chosen splits (learned_imu::EvaluateSequence). Returns the figures as JSON
 // ({"sequences": [{sequence, platform, split, distance_m, duration_s,
-// "models": {label: {ate_m, drift_pct, velocity_rmse_mps}}}]}) and the
-// table in `table`: one row per sequence, ATE and drift per model, as the
-// paper's learned-IMU table.
+// "models": {label: {ate_m, drift_pct, velocity_rmse_mps}}}], "platforms":
+// {platform: {distance_m, "models": {label: {ate_m, drift_pct, sequences}}}}},
+// the platform figures being means over its sequences) and the table in
+// `table`: one row per sequence, then one per platform, ATE and drift per
+// model, as the paper's learned-IMU table.
 nlohmann::json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table);
 
 // `gauntlet adapt-imu`: the paper's domain-adaptation and non-forgetting
@@ -81,7 +83,10 @@ struct AdaptationRequest {
 
 // Returns {"source": [...], "target": [...], "rows": {pretrained, lora,
 // full: {target_ate_m, target_drift_pct, source_ate_m, source_change_pct,
-// trainable, wall_s}}} and the table in `table`.
+// source_ate_detached_m, source_change_detached_pct, trainable, wall_s}}}
+// and the table in `table`. The source figures are given with the adapters
+// on (one model serving both domains) and detached (W0 alone, one adapter
+// per domain; for full fine-tuning the same as on).
 nlohmann::json AdaptationExperiment(const AdaptationRequest& request, std::string* table);
 
 // The card's path for a weights file: the same path with ".json".

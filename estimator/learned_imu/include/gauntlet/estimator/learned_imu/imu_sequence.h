@@ -27,7 +27,7 @@
 namespace gauntlet::estimator::learned_imu {
 
 inline constexpr int kWindowSamples = 200;  // samples per window (1 s at 200 Hz)
-inline constexpr int kChannels = 6;         // ω_B (rad/s) then a_B (m/s²)
+inline constexpr int kChannels = 9;         // ω_B (rad/s), a_B (m/s²), ĝ_B (unit)
 inline constexpr double kSampleRateHz = 200.0;
 
 // One IMU sample with the estimator's belief at its time and the truth.
@@ -53,11 +53,16 @@ struct ImuSequence {
 
 // The network input of one sample, body frame:
 //   ω_B = R_BI (ω_I − b_g),   a_B = R_BI (a_I − b_a) + R_WB,estᵀ g_W,
+//   ĝ_B = R_WB,estᵀ g_W / |g_W|,
 // that is the angular rate and the linear acceleration of the body (the
-// lever arm of the IMU is left to the network). Writes 6 values.
-void BodyFrameInput(const SequenceSample& s, const Eigen::Matrix3d& R_BI, float* out6);
+// lever arm of the IMU is left to the network) and the direction of gravity
+// in the body, the estimator's attitude as the network sees it (the attitude
+// encoding of AirIO, Qiu et al. 2025). Removing gravity removes the tilt
+// from a_B; ĝ_B gives it back, and a multirotor's tilt holds its airspeed
+// against the rotor drag. Writes kChannels values.
+void BodyFrameInput(const SequenceSample& s, const Eigen::Matrix3d& R_BI, float* out);
 
-// The network input of a whole sequence, channel-major: 6 rows of
+// The network input of a whole sequence, channel-major: kChannels rows of
 // samples.size() floats (row c is channel c over time).
 std::vector<float> SequenceInput(const ImuSequence& sequence);
 

@@ -1,10 +1,11 @@
 // The learned inertial odometry network (the paper's "Learning-based
 // Inertial Odometry", scaled to a CPU): a ResNet1D backbone over one window
-// of body-frame IMU data (6 × 200), an LSTM over consecutive windows whose
-// state is carried between calls, and one head per platform predicting the
-// window's body-frame velocity and its per-axis log-variance.
+// of body-frame IMU data (9 × 200: ω_B, a_B and ĝ_B, imu_sequence.h), an
+// LSTM over consecutive windows whose state is carried between calls, and
+// one head per platform predicting the window's body-frame velocity and its
+// per-axis log-variance.
 //
-//   stem    conv k7 s2 (6 → C), ReLU
+//   stem    conv k7 s2 (9 → C), ReLU
 //   blocks  residual (C → C, s1), (C → 2C, s2), (2C → 2C, s2); two k3
 //           convolutions, and a 1×1 projection on the skip path where the
 //           width or the length changes (blocks 2 and 3)
@@ -84,6 +85,9 @@ class InertialNetwork {
   bool has_lora() const;
   // Folds the adapters into the weights (W0 ← W0 + (α/r) B A) and removes them.
   void MergeLora();
+  // Drops the adapters and keeps W0: the base model again, for the domain
+  // the adapters were not trained for.
+  void RemoveLora();
 
   // Number of parameters that train under `set`, and of all parameters.
   std::int64_t TrainableCount(TrainableSet set) const;

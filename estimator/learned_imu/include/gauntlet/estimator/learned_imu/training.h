@@ -39,6 +39,11 @@ struct TrainOptions {
   // (the default: the plain NLL traded velocity accuracy for confidence on
   // the training windows, docs/learned-inertial-odometry.md).
   bool nll_trains_mean = false;
+  // true: streams draw a platform uniformly, then one of its sequences in
+  // proportion to its length; false: any sequence in proportion to its
+  // length, so platforms with more data get more steps. No effect with one
+  // platform.
+  bool balance_platforms = false;
   TrainableSet trainable = TrainableSet::kAll;
   // Augmentation (zero disables each).
   // Yaw uniform in ±range (180: any heading, the paper's augmentation). Off
