@@ -7,7 +7,8 @@
 //    a zero state;
 //  - on the unseen atv, LoRA adaptation on at most 60 s of data cuts the
 //    ATE by at least half; the source domain's error then rises by at most
-//    10 % with the adapters detached, and by more with full fine-tuning.
+//    10 % with the adapters detached, and by more with full fine-tuning;
+//  - eval-imu's per-platform rows are the means of its sequence rows.
 // The shared model against the single-platform models is measured by
 // `gauntlet eval-imu` (docs/learned-inertial-odometry.md) and not asserted
 // here: on the quadrotor and the quadruped the shared model does not yet
@@ -20,6 +21,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -97,6 +99,27 @@ TEST(LearnedImuClaims, SharedModelBeatsConstantSpeedOnHeldOutStopAndGo) {
     EXPECT_LT(learned, constant) << s["sequence"] << ": shared " << learned << " m, constant speed " << constant << " m";
   }
   EXPECT_GE(held_out, 2);
+}
+
+// eval-imu's platform rows (the paper's table) are the means of the
+// platform's sequence rows, computed here by hand.
+TEST(LearnedImuClaims, PlatformRowsAreTheMeansOfTheirSequences) {
+  std::map<std::string, std::map<std::string, std::pair<double, int>>> sums;
+  for (const auto& s : Evaluation()["sequences"]) {
+    for (const auto& [label, f] : s["models"].items()) {
+      auto& sum = sums[s["platform"].get<std::string>()][label];
+      sum.first += f["ate_m"].get<double>();
+      ++sum.second;
+    }
+  }
+  ASSERT_EQ(sums.size(), 4u);
+  for (const auto& [platform, by_label] : sums) {
+    const json& row = Evaluation()["platforms"][platform]["models"];
+    ASSERT_EQ(row.size(), by_label.size()) << platform;
+    for (const auto& [label, sum] : by_label) {
+      EXPECT_NEAR(row[label]["ate_m"].get<double>(), sum.first / sum.second, 1e-12) << platform << " " << label;
+    }
+  }
 }
 
 TEST(LearnedImuClaims, LoraOnSixtySecondsHalvesTheAtvErrorAndForgetsLessThanFullFineTuning) {

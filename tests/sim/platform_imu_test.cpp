@@ -410,5 +410,35 @@ TEST(QuadrotorRotorDrag, BodyAccelerometerFeelsMinusDTimesTheAirspeedAndTheAirfr
   EXPECT_NEAR(pitch, std::atan(kDrag * v_x / kGravity), 0.03 * std::atan(kDrag * v_x / kGravity)) << pitch;
 }
 
+
+// The handheld's cadence rises with the walking speed, f = 0.9 + 0.7 v
+// steps/s, so that the IMU holds the speed: the vertical specific force
+// bobs at the step frequency. Straight across the room at 0.6 and at
+// 1.2 m/s; the frequency is counted from the upward zero crossings of
+// f_z − g over the steady part (2 s to 7 s at 0.6 m/s, 2 s to 6 s at
+// 1.2 m/s, before the stop), whose count is exact to one crossing: the
+// bound is 1.5 crossings over the window.
+TEST(HandheldGait, StepFrequencyRisesWithTheWalkingSpeed) {
+  for (const double speed : {0.6, 1.2}) {
+    const Recording r = Drive("handheld", {{Eigen::Vector3d(-4.5, 0.0, 0.0), speed, 0.0},
+                                           {Eigen::Vector3d(4.5, 0.0, 0.0), speed, 0.0}},
+                              false, speed < 1.0 ? 7.0 : 6.0);
+    const int first = static_cast<int>(std::lround(2.0 / r.dt_s));
+    int crossings = 0;
+    double v_mean = 0.0;
+    for (int k = first + 1; k < r.size(); ++k) {
+      const double f0 = (r.R(k - 1) * r.at(k - 1).f_I).z() - kGravity;
+      const double f1 = (r.R(k) * r.at(k).f_I).z() - kGravity;
+      if (f0 < 0.0 && f1 >= 0.0) ++crossings;
+      v_mean += r.at(k).truth.v_WB_W.x();
+    }
+    v_mean /= r.size() - first - 1;
+    const double window_s = (r.size() - first - 1) * r.dt_s;
+    const double expected = (0.9 + 0.7 * v_mean) * window_s;
+    EXPECT_NEAR(crossings, expected, 1.5) << speed << " m/s: " << crossings << " steps in " << window_s
+                                          << " s, mean speed " << v_mean << " m/s";
+  }
+}
+
 }  // namespace
 }  // namespace gauntlet::sim
