@@ -271,8 +271,8 @@ class QuadrotorDriver final : public Driver {
     constexpr double kp = 6.0, kd = 4.5, kr = 60.0, kw = 14.0;
     const Eigen::Vector3d e_p = s.p_W - ref_.p();
     const Eigen::Vector3d e_v = s.v_W - ref_.v();
-    // The reference's rotor drag is fed forward (Faessler et al., Eq. (14)),
-    // so the drag does not become a tracking lag.
+    // The reference's rotor drag is fed forward (as Faessler et al. do), so
+    // the drag does not become a tracking lag.
     const Eigen::Vector3d F =
         mass_ * (-kp * e_p - kd * e_v + ref_.a() + Eigen::Vector3d(0.0, 0.0, kGravity)) -
         RotorDrag(s.R_WB, ref_.v());
@@ -306,13 +306,12 @@ class QuadrotorDriver final : public Driver {
 
  private:
   // Rotor drag (Faessler, Franchi and Scaramuzza, "Differential Flatness of
-  // Quadrotor Dynamics Subject to Rotor Drag", RA-L 2018, Eq. (2)): the
-  // blades' induced and profile drag, linear in the velocity in the rotor
-  // plane, F = −m R D Rᵀ v with D = diag(d_x, d_y, 0). It is why a
-  // multirotor's accelerometer feels its airspeed (−d v in the body x-y
-  // plane, 0.4 m/s² at 1 m/s): without it steady flight at any speed reads
-  // exactly as hover. D is of the order that paper identifies on its
-  // quadrotor.
+  // Quadrotor Dynamics Subject to Rotor Drag", RA-L 2018): the blades'
+  // induced and profile drag, linear in the velocity in the rotor plane,
+  // F = −m R D Rᵀ v with D = diag(d_x, d_y, 0). It is why a multirotor's
+  // accelerometer feels its airspeed (−d v in the body x-y plane, 0.4 m/s²
+  // at 1 m/s): without it steady flight at any speed reads exactly as
+  // hover. D = 0.4 s⁻¹ is a magnitude typical of a small multirotor.
   Eigen::Vector3d RotorDrag(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& v_W) const {
     constexpr double kDragX = 0.4, kDragY = 0.4;  // 1/s
     const Eigen::Vector3d v_B = R_WB.transpose() * v_W;
