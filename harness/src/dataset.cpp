@@ -3,18 +3,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <fstream>
 #include <mutex>
 #include <set>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "gauntlet/harness/scenario_loader.h"
+#include "parallel.h"
 
 namespace gauntlet::harness {
 
@@ -189,39 +187,23 @@ json GenerateDataset(const DatasetSpec& spec, const Catalog& catalog, const fs::
   scenarios.reserve(n);
   for (const DatasetEntry& entry : spec.entries) scenarios.push_back(LoadScenario(entry.scenario_file, catalog));
   std::vector<std::vector<li::ImuSequence>> sequences(n);
-  const int workers = std::clamp(options.threads, 1, static_cast<int>(std::max<std::size_t>(n, 1)));
+  const int count = static_cast<int>(n);
+  const bool several = std::min(options.threads, count) > 1;
   RunOptions per_entry = options;
-  if (workers > 1) {
+  if (several) {
     per_entry.threads = 1;
     per_entry.progress = false;  // one line per finished scenario instead
   }
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> finished{0};
-  std::mutex error_mutex;
-  std::exception_ptr first_error;
-  auto work = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      try {
-        sequences[i] = RunImuSequences(scenarios[i], per_entry);
-        if (workers > 1 && options.progress) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          std::fprintf(stderr, "dataset: %zu/%zu %s\n", ++finished, n, scenarios[i].name.c_str());
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!first_error) first_error = std::current_exception();
-        next = n;
-      }
+  std::mutex print_mutex;
+  int finished = 0;
+  ParallelFor(count, options.threads, [&](int i) {
+    const auto k = static_cast<std::size_t>(i);
+    sequences[k] = RunImuSequences(scenarios[k], per_entry);
+    if (several && options.progress) {
+      std::lock_guard<std::mutex> lock(print_mutex);
+      std::fprintf(stderr, "dataset: %d/%d %s\n", ++finished, count, scenarios[k].name.c_str());
     }
-  };
-  if (workers == 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < workers; ++t) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-  }
-  if (first_error) std::rethrow_exception(first_error);
+  });
   for (std::size_t i = 0; i < n; ++i) {
     const DatasetEntry& entry = spec.entries[i];
     const Scenario& scenario = scenarios[i];

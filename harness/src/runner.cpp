@@ -31,6 +31,7 @@
 #include "gauntlet/harness/scenario_loader.h"
 #include "gauntlet/reports/html_report.h"
 #include "gauntlet/reports/imu_csv.h"
+#include "parallel.h"
 #include "gauntlet/reports/junit.h"
 #include "gauntlet/reports/pcd.h"
 #include "gauntlet/reports/png.h"
@@ -948,39 +949,25 @@ std::vector<SeedRun> RunSeeds(const Scenario& scenario, const RunOptions& option
   WithProgress(options.progress, scenario.name, steps_per_seed * scenario.seeds, done, [&] {
     // Seeds are independent: each has its own model, data and random streams,
     // so the thread count changes nothing but the wall time.
-    std::atomic<int> next{0};
-    std::mutex error_mutex;
-    std::string first_error;
-    bool input_error = false;
     const int threads = std::clamp(options.threads, 1, scenario.seeds);
     // The cores the seeds leave idle go to the LiDARs' ray casting.
     const int sensor_threads =
         std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads);
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) {
-      pool.emplace_back([&] {
-        for (int i = next++; i < scenario.seeds; i = next++) {
-          try {
-            const std::uint64_t seed = scenario.seed + static_cast<std::uint64_t>(i);
-            runs[static_cast<std::size_t>(i)] = RunSeed(
-                scenario, seed, &done, staging.empty() ? fs::path() : staging / std::to_string(seed), sensor_threads,
-                SeedObserver(options, seed));
-          } catch (const std::exception& e) {
-            std::lock_guard<std::mutex> lock(error_mutex);
-            if (first_error.empty()) {
-              first_error = "seed " + std::to_string(scenario.seed + static_cast<std::uint64_t>(i)) + ": " + e.what();
-              // Bad input found while building a seed (an unknown mount site)
-              // stays bad input.
-              input_error = dynamic_cast<const InputError*>(&e) != nullptr;
-            }
-            next = scenario.seeds;
-          }
-        }
-      });
-    }
-    for (auto& t : pool) t.join();
-    if (input_error) throw InputError(scenario.name + ": " + first_error);
-    if (!first_error.empty()) throw RunError(scenario.name + ": " + first_error);
+    ParallelFor(scenario.seeds, threads, [&](int i) {
+      const std::uint64_t seed = scenario.seed + static_cast<std::uint64_t>(i);
+      const std::string where = scenario.name + ": seed " + std::to_string(seed) + ": ";
+      try {
+        runs[static_cast<std::size_t>(i)] = RunSeed(
+            scenario, seed, &done, staging.empty() ? fs::path() : staging / std::to_string(seed), sensor_threads,
+            SeedObserver(options, seed));
+      } catch (const InputError& e) {
+        // Bad input found while building a seed (an unknown mount site)
+        // stays bad input.
+        throw InputError(where + e.what());
+      } catch (const std::exception& e) {
+        throw RunError(where + e.what());
+      }
+    });
   });
   return runs;
 }

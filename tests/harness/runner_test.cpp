@@ -402,10 +402,14 @@ TEST_F(RunScenarioTest, LidarOutputsDoNotDependOnThreads) {
 TEST_F(RunScenarioTest, LidarInputErrorsStayInputErrors) {
   Scenario bad_mount = LidarScenario(false);
   bad_mount.sensors.lidars[0].mount = "roof";
+  bad_mount.seeds = 3;
+  RunOptions parallel = Options(OutDir("mount"));
+  parallel.threads = 2;  // every seed fails; the first failure is reported, with its seed
   try {
-    RunScenario(bad_mount, TheCatalog(), Options(OutDir("mount")));
+    RunScenario(bad_mount, TheCatalog(), parallel);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(bad_mount.name + ": seed "));
     EXPECT_THAT(e.what(), HasSubstr("mount = roof: the ugv has no such mount site"));
   }
   Scenario no_lidar = LidarScenario(false);

@@ -237,14 +237,9 @@ bool InertialNetwork::has_lora() const { return impl_->lora_rank > 0; }
 void InertialNetwork::MergeLora() {
   torch::NoGradGuard no_grad;
   for (Layer& l : impl_->layers) {
-    if (!l.lora_A.defined()) continue;
-    l.weight = l.Effective().detach().clone();
-    l.lora_A = torch::Tensor();
-    l.lora_B = torch::Tensor();
-    l.lora_scale = 0.0;
+    if (l.lora_A.defined()) l.weight = l.Effective().detach().clone();
   }
-  impl_->lora_rank = 0;
-  impl_->lora_alpha = 0.0;
+  RemoveLora();
 }
 
 void InertialNetwork::RemoveLora() {
