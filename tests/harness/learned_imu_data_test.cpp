@@ -74,9 +74,12 @@ TEST(RunImuSequences, NeedsA200HzImu) {
   EXPECT_THROW(RunImuSequences(scenario, {}), InputError);
 }
 
-// Writes a dataset file and one scenario under a temporary folder.
+// Writes a dataset file and one scenario under a temporary folder of the
+// running test's own (CTest runs the tests of this file in parallel).
 fs::path WriteDataset(const std::string& dataset_text, const std::string& scenario_text) {
-  const fs::path dir = fs::temp_directory_path() / "gauntlet_dataset_test";
+  const fs::path dir = fs::temp_directory_path() /
+                       ("gauntlet_dataset_test_" +
+                        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   fs::create_directories(dir);
   std::ofstream(dir / "s.yaml") << scenario_text;
   std::ofstream(dir / "dataset.yaml") << dataset_text;
@@ -120,7 +123,7 @@ TEST(DatasetSpec, GeneratorHashIsStableAndMovesWithTheScenario) {
 TEST(DatasetSpec, GeneratesAndReadsBackEveryRecordedBit) {
   const fs::path p = WriteDataset(
       "gauntlet_dataset: 1\nname: d\nsequences:\n  - {scenario: s.yaml, split: validation}\n", ScenarioText("s", 2, 3.0));
-  const fs::path out = fs::temp_directory_path() / "gauntlet_dataset_out";
+  const fs::path out = p.parent_path() / "out";
   const auto manifest = GenerateDataset(LoadDatasetSpec(p, TheCatalog()), TheCatalog(), out, {});
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
   const LoadedDataset back = ReadDataset(out);
@@ -133,7 +136,7 @@ TEST(DatasetSpec, GeneratesAndReadsBackEveryRecordedBit) {
     ASSERT_EQ(back.validation[1].samples[j].a_I, direct[1].samples[j].a_I) << j;
     ASSERT_EQ(back.validation[1].samples[j].q_WB_est.coeffs(), direct[1].samples[j].q_WB_est.coeffs()) << j;
   }
-  fs::remove_all(out);
+  fs::remove_all(p.parent_path());
 }
 
 std::string ReadFile(const fs::path& path) {
@@ -149,8 +152,8 @@ TEST(DatasetSpec, ScenariosInParallelWriteTheSameFilesAsInSeries) {
   std::ofstream(p.parent_path() / "t.yaml") << ScenarioText("t", 2, 2.0);
   std::ofstream(p.parent_path() / "u.yaml") << ScenarioText("u", 1, 3.0);
   const DatasetSpec spec = LoadDatasetSpec(p, TheCatalog());
-  const fs::path series = fs::temp_directory_path() / "gauntlet_dataset_series";
-  const fs::path parallel = fs::temp_directory_path() / "gauntlet_dataset_parallel";
+  const fs::path series = p.parent_path() / "series";
+  const fs::path parallel = p.parent_path() / "parallel";
   RunOptions two;
   two.threads = 2;
   const auto a = GenerateDataset(spec, TheCatalog(), series, {});
@@ -163,8 +166,7 @@ TEST(DatasetSpec, ScenariosInParallelWriteTheSameFilesAsInSeries) {
     EXPECT_EQ(ReadFile(series / rel), ReadFile(parallel / rel)) << rel;
     EXPECT_FALSE(ReadFile(series / rel).empty()) << rel;
   }
-  fs::remove_all(series);
-  fs::remove_all(parallel);
+  fs::remove_all(p.parent_path());
 }
 
 li::TrainOptions TinyOptions(int steps) {
