@@ -10,6 +10,11 @@ gauntlet_library(gauntlet_estimator_lidar ${CMAKE_CURRENT_SOURCE_DIR}/lidar PUBL
 find_package(Ceres CONFIG REQUIRED)
 target_link_libraries(gauntlet_estimator_lidar PRIVATE Ceres::ceres)
 
+# The stereo visual odometry engine: OpenCV and Ceres PRIVATE, no type of
+# either in a header under visual/include.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d)
+gauntlet_library(gauntlet_estimator_visual ${CMAKE_CURRENT_SOURCE_DIR}/visual PUBLIC gauntlet_core
+                 PRIVATE Ceres::ceres opencv_core opencv_imgproc opencv_video opencv_calib3d)
 
 # The learned inertial odometry: libtorch is PRIVATE to this library and no
 # torch type appears in a header under learned_imu/include.
@@ -23,5 +28,5 @@ target_compile_options(gauntlet_estimator_learned_imu PRIVATE ${torch_flags})
 
 # The estimator interface, the factory and the baselines.
 gauntlet_library(gauntlet_estimator ${CMAKE_CURRENT_SOURCE_DIR}
-                 PUBLIC gauntlet_core gauntlet_estimator_imu gauntlet_estimator_lidar
+                 PUBLIC gauntlet_core gauntlet_estimator_imu gauntlet_estimator_lidar gauntlet_estimator_visual
                  PRIVATE gauntlet_estimator_learned_imu)

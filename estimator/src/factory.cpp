@@ -5,6 +5,7 @@
 #include "gauntlet/estimator/imu_dead_reckoning.h"
 #include "gauntlet/estimator/learned_inertial_odometry.h"
 #include "gauntlet/estimator/lidar_inertial_odometry.h"
+#include "gauntlet/estimator/visual_inertial_odometry.h"
 
 namespace gauntlet::estimator {
 
@@ -24,6 +25,10 @@ const std::vector<EstimatorType>& EstimatorTypes() {
        "the learned inertial odometry alone: gyro attitude, network velocity per 1 s window (Super Odometry "
        "level 4, no exteroception)",
        LearnedImuParamSpecs()},
+      {"vio",
+       "stereo visual-inertial odometry: KLT tracks weighted by their tracking-Hessian covariance, PnP and a "
+       "covariance-weighted refinement against keyframes, fused with the IMU prediction",
+       VioParamSpecs(), false, true},
   };
   return types;
 }
@@ -53,6 +58,12 @@ std::unique_ptr<Estimator> CreateEstimator(const std::string& type, const std::s
     for (const ParamSpec& spec : LioParamSpecs(adaptive)) filled[spec.name] = spec.default_value;
     for (const auto& [key, value] : params) filled[key] = value;
     return std::make_unique<LidarInertialOdometry>(name, LioParamsFrom(filled, adaptive), context);
+  }
+  if (type == "vio") {
+    ParamMap filled;
+    for (const ParamSpec& spec : VioParamSpecs()) filled[spec.name] = spec.default_value;
+    for (const auto& [key, value] : params) filled[key] = value;
+    return std::make_unique<VisualInertialOdometry>(name, VioParamsFrom(filled), context);
   }
   if (type == "learned_imu") {
     return std::make_unique<LearnedInertialOdometry>(name, LearnedImuParamsFrom(params), context);

@@ -14,14 +14,6 @@
 namespace gauntlet::estimator {
 namespace {
 
-// Floors of the start uncertainty, so the first inertial prior has finite
-// information even when the start state is handed over exactly: 1 mm,
-// 0.1 mrad, 1 mm/s, well below what one scan registers.
-constexpr double kMinPositionSigma_m = 1e-3;
-constexpr double kMinAttitudeSigma_rad = 1e-4;
-constexpr double kMinVelocitySigma_mps = 1e-3;
-constexpr double kMinGyroBiasSigma = 1e-5;   // rad/s
-constexpr double kMinAccelBiasSigma = 1e-4;  // m/s²
 // Sweep poses older than this are dropped: a sweep lasts 0.05–0.1 s.
 constexpr Timestamp kSweepHistory_ns = 500'000'000;
 // A scan with fewer downsampled points than this is not registered (dense
@@ -39,8 +31,6 @@ double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 
 double Num(const ParamMap& m, const char* key) { return std::get<double>(m.at(key)); }
 int Int(const ParamMap& m, const char* key) { return static_cast<int>(std::lround(Num(m, key))); }
-
-double Sq(double x) { return x * x; }
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -177,7 +167,7 @@ std::vector<std::string> TimingColumns() {
 
 LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& params,
                                              const EstimatorContext& context)
-    : name_(std::move(name)), params_(params), context_(context), map_(params.map), edge_map_(params.map) {
+    : name_(std::move(name)), params_(params), context_(context), inertial_(context, params.static_init_s), map_(params.map), edge_map_(params.map) {
   if (context_.lidars.empty()) {
     throw InputError("estimator " + name_ + ": needs a LiDAR; the scenario has none (sensors.lidar)");
   }
@@ -198,9 +188,6 @@ LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& 
   params_.observability.Validate({}, path);
   params_.obscurants.Validate({}, path);
   params_.registration.Validate({}, path);
-  noise_ = {context_.gyro_noise_density, context_.accel_noise_density, context_.gyro_random_walk,
-            context_.accel_random_walk};
-  noise_.Validate();
   diagnostics_.columns = DiagnosticColumns();
   timing_.columns = TimingColumns();
   // The maps live in the start frame: the start position, z up, x along the
@@ -212,123 +199,22 @@ LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& 
   X_OW_ = X_WO_.inverse();
 }
 
-Pose LidarInertialOdometry::BodyPose(const NavState& state) const {
-  return MakePose(state.R_WI, state.p_WI_W) * context_.X_BI.inverse();
-}
-
-Eigen::Matrix<double, 6, 15> LidarInertialOdometry::PoseJacobian(const NavState& state) const {
-  // X_WB = X_WI X_IB: ρ_B = R_WBᵀ (δp − R_WI [p_IB]× δφ), φ_B = R_BI δφ.
-  const Pose X_IB = context_.X_BI.inverse();
-  const Eigen::Matrix3d R_WB = state.R_WI * X_IB.linear();
-  Eigen::Matrix<double, 6, 15> J = Eigen::Matrix<double, 6, 15>::Zero();
-  J.block<3, 3>(0, 6) = R_WB.transpose();
-  J.block<3, 3>(0, 0) = -R_WB.transpose() * state.R_WI * Skew(X_IB.translation());
-  J.block<3, 3>(3, 0) = context_.X_BI.linear();
-  return J;
-}
-
-void LidarInertialOdometry::Reset(const NavState& state, const Matrix15d& P, Timestamp t) {
-  state_k_ = state;
-  current_ = state;
-  P_k_ = 0.5 * (P + P.transpose());
-  preintegration_.emplace(bias_gyro_, bias_accel_, noise_);
+void LidarInertialOdometry::RestartSweep() {
+  sweep_resets_ = inertial_.resets();
   sweep_poses_.clear();
-  sweep_poses_.push_back({t, BodyPose(state) * lidar_.X_BS});
+  sweep_poses_.push_back({inertial_.time(), inertial_.PredictedPose() * lidar_.X_BS});
 }
 
 void LidarInertialOdometry::AddImu(const ImuSample& sample) {
-  if (!started_) {
-    started_ = true;
-    last_ = sample;
-    NavState start;
-    const Pose X_WI = context_.X_WB0 * context_.X_BI;
-    start.R_WI = X_WI.linear();
-    start.p_WI_W = X_WI.translation();
-    // Lever arm: the IMU moves with v_I = v_B + R_WB (w_B × p_BI).
-    const Eigen::Vector3d w_B = context_.X_BI.linear() * sample.w_I;
-    start.v_WI_W = context_.v_WB0_W + context_.X_WB0.linear() * w_B.cross(context_.X_BI.translation());
-    // The body's start errors mapped to the IMU's error state (as in
-    // imu_dead_reckoning.cpp), with the floors above.
-    Eigen::Matrix<double, 9, 9> body = Eigen::Matrix<double, 9, 9>::Zero();
-    body.block<3, 3>(0, 0).diagonal().setConstant(
-        Sq(std::max(context_.initial_attitude_sigma_rad, kMinAttitudeSigma_rad)));
-    body.block<3, 3>(3, 3).diagonal().setConstant(
-        Sq(std::max(context_.initial_velocity_sigma_mps, kMinVelocitySigma_mps)));
-    body.block<3, 3>(6, 6).diagonal().setConstant(
-        Sq(std::max(context_.initial_position_sigma_m, kMinPositionSigma_m)));
-    Eigen::Matrix<double, 9, 9> J = Eigen::Matrix<double, 9, 9>::Identity();
-    J.block<3, 3>(0, 0) = context_.X_BI.linear().transpose();
-    J.block<3, 3>(6, 0) = -context_.X_WB0.linear() * Skew(context_.X_BI.translation());
-    Matrix15d P = Matrix15d::Zero();
-    P.block<9, 9>(0, 0) = J * body * J.transpose();
-    P.block<3, 3>(9, 9).diagonal().setConstant(
-        Sq(std::max(context_.initial_gyro_bias_sigma, kMinGyroBiasSigma)));
-    P.block<3, 3>(12, 12).diagonal().setConstant(
-        Sq(std::max(context_.initial_accel_bias_sigma, kMinAccelBiasSigma)));
-    Reset(start, P, sample.t);
-    // Static initialisation only for a robot told it starts at rest.
-    initialised_ = !(params_.static_init_s > 0.0 && context_.v_WB0_W.norm() < 1e-6);
-    if (!initialised_) static_window_.push_back(sample);
+  if (!inertial_.AddImu(sample)) return;
+  if (inertial_.resets() != sweep_resets_) {
+    RestartSweep();
     return;
   }
-  if (sample.t <= last_.t) return;
-  preintegration_->Integrate(last_, sample);
-  last_ = sample;
-  current_ = preintegration_->Predict(state_k_);
-  sweep_poses_.push_back({sample.t, BodyPose(current_) * lidar_.X_BS});
+  sweep_poses_.push_back({sample.t, inertial_.PredictedPose() * lidar_.X_BS});
   while (sweep_poses_.size() > 2 && sweep_poses_.front().t < sample.t - kSweepHistory_ns) {
     sweep_poses_.pop_front();
   }
-  if (!initialised_) {
-    static_window_.push_back(sample);
-    if (ToSeconds(sample.t - static_window_.front().t) >= params_.static_init_s) FinishStaticInit();
-  }
-}
-
-void LidarInertialOdometry::FinishStaticInit() {
-  initialised_ = true;
-  std::vector<ImuSample> window;
-  window.swap(static_window_);
-  StaticInitOptions options = StaticInitOptionsFor(noise_, context_.imu_rate_hz);
-  options.min_samples = std::max(2, static_cast<int>(window.size()) - 1);
-  const StaticInitResult r = StaticInitialisation(window, options);
-  if (!r.ok()) return;  // moving: keep the zero biases and the propagation
-  // At rest the gyro reads its bias; with the attitude known from the
-  // surveyed start, the accelerometer's mean minus gravity in I is its bias
-  // on all three axes.
-  Eigen::Vector3d a_mean = Eigen::Vector3d::Zero();
-  for (const ImuSample& s : window) a_mean += s.a_I;
-  a_mean /= static_cast<double>(window.size());
-  const NavState& start = state_k_;
-  const Eigen::Vector3d bias_gyro = r.bias_gyro;
-  const Eigen::Vector3d bias_accel = a_mean + start.R_WI.transpose() * GravityW();
-  // A smooth start (a ramp of constant acceleration, a steady turn) passes
-  // the variance tests of a static window but reads as a bias far beyond
-  // what the IMU is said to have: beyond 5σ of the prior spread and of the
-  // white noise of an N-sample mean, the window is motion, not bias.
-  const double n = static_cast<double>(window.size());
-  const double rate = context_.imu_rate_hz;
-  const double gyro_limit = 5.0 * std::hypot(std::max(context_.initial_gyro_bias_sigma, kMinGyroBiasSigma),
-                                             noise_.gyro_noise_density * std::sqrt(rate / n));
-  const double accel_limit = 5.0 * std::hypot(std::max(context_.initial_accel_bias_sigma, kMinAccelBiasSigma),
-                                              noise_.accel_noise_density * std::sqrt(rate / n));
-  if (bias_gyro.cwiseAbs().maxCoeff() > gyro_limit || bias_accel.cwiseAbs().maxCoeff() > accel_limit) return;
-  bias_gyro_ = bias_gyro;
-  bias_accel_ = bias_accel;
-  // The restarted state: the start pose at rest now, biases known to the
-  // white noise of their means (σ √rate / √N).
-  NavState rest = start;
-  rest.v_WI_W.setZero();
-  Matrix15d P = P_k_;
-  P.block<3, 15>(9, 0).setZero();
-  P.block<15, 3>(0, 9).setZero();
-  P.block<3, 15>(12, 0).setZero();
-  P.block<15, 3>(0, 12).setZero();
-  P.block<3, 3>(9, 9).diagonal().setConstant(
-      std::max(Sq(noise_.gyro_noise_density) * rate / n, Sq(kMinGyroBiasSigma)));
-  P.block<3, 3>(12, 12).diagonal().setConstant(
-      std::max(Sq(noise_.accel_noise_density) * rate / n, Sq(kMinAccelBiasSigma)));
-  Reset(rest, P, last_.t);
 }
 
 Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius_m,
@@ -387,7 +273,7 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
 }
 
 void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
-  if (!started_ || scan.sensor != lidar_.name) return;
+  if (!inertial_.started() || scan.sensor != lidar_.name) return;
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   std::vector<double> row(diagnostics_.columns.size(), kNaN);
@@ -407,7 +293,7 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   const auto t1 = Clock::now();
 
   // 2. Deskew into the sensor frame at the latest IMU time.
-  const Timestamp t_ref = last_.t;
+  const Timestamp t_ref = inertial_.time();
   const std::vector<StampedPose> poses(sweep_poses_.begin(), sweep_poses_.end());
   const DeskewResult deskew = Deskew(poses, scan.t_start, t_ref, points);
   set("deskew_outside", deskew.num_outside);
@@ -436,11 +322,11 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   set("edge_points", static_cast<double>(edges_S_.size()));
   const auto t3 = Clock::now();
 
-  const Pose X_pred = BodyPose(current_);
+  const Pose X_pred = inertial_.PredictedPose();
   auto t4 = t3, t5 = t3;
   Pose X_WB = X_pred;
   set("registration", kRegistrationSkipped);
-  if (initialised_ && map_.num_voxels() > 0 && scan_S_.size() + edges_S_.size() >= kMinScanPoints) {
+  if (inertial_.initialised() && map_.num_voxels() > 0 && scan_S_.size() + edges_S_.size() >= kMinScanPoints) {
     // 4. Associate at the prediction; the adaptive state direction.
     std::vector<PlaneCorrespondence> planes;
     Correspondences first = Associate(X_pred, scale.neighbour_radius_m, &planes);
@@ -468,19 +354,11 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
     t4 = Clock::now();
 
     // 5. The joint solve with the inertial prior.
-    const Matrix15d P_pred =
-        preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
-    const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
-    Matrix6d S = J * P_pred * J.transpose();
-    S = 0.5 * (S + S.transpose());
-    const Eigen::LDLT<Matrix6d> S_ldlt(S);
-    Matrix6d info = S_ldlt.solve(Matrix6d::Identity());
-    info = 0.5 * (info + info.transpose());
-
+    const InertialPosePrior prior = inertial_.PosePrior();
     ScanRegistrationInput input;
     input.X_WB_init = X_pred;
     input.X_BS = lidar_.X_BS;
-    input.prior = PosePrior{X_pred, info};
+    input.prior = PosePrior{X_pred, prior.information};
     input.split = split;
     bool first_call = true;
     const AssociateFn associate = [&](const Pose& X) {
@@ -505,21 +383,12 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
       const Vector6d delta = PoseMinus(result.X_WB, X_pred);
       set("correction_m", delta.head<3>().norm());
       set("correction_rad", delta.tail<3>().norm());
-      const Eigen::Matrix<double, 15, 6> K = P_pred * J.transpose() * S_ldlt.solve(Matrix6d::Identity());
-      const Eigen::Matrix<double, 15, 1> dx = K * delta;
-      NavState post;
-      const Pose X_WI = result.X_WB * context_.X_BI;
-      post.R_WI = X_WI.linear();
-      post.p_WI_W = X_WI.translation();
-      post.v_WI_W = current_.v_WI_W + dx.segment<3>(3);
-      bias_gyro_ += dx.segment<3>(9);
-      bias_accel_ += dx.segment<3>(12);
-      const Matrix15d P_post = P_pred - K * S * K.transpose() + K * result.covariance * K.transpose();
-      Reset(post, P_post, t_ref);
+      inertial_.ConditionOnPose(result.X_WB, result.covariance);
+      RestartSweep();
       X_WB = result.X_WB;
     }
   }
-  if (!initialised_ || map_.num_voxels() == 0 || row[static_cast<std::size_t>(diagnostics_.Column("registration"))] == 0.0) {
+  if (!inertial_.initialised() || map_.num_voxels() == 0 || row[static_cast<std::size_t>(diagnostics_.Column("registration"))] == 0.0) {
     // 7. The map: the scan at its registered pose (or, before the first
     // registration, at the prediction).
     const Pose X_OS = X_OW_ * X_WB * lidar_.X_BS;
@@ -534,8 +403,8 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   set("map_voxels", static_cast<double>(map_.num_voxels()));
   set("edge_map_voxels", static_cast<double>(edge_map_.num_voxels()));
   for (int i = 0; i < 3; ++i) {
-    row[static_cast<std::size_t>(diagnostics_.Column("bias_gyro_x") + i)] = bias_gyro_(i);
-    row[static_cast<std::size_t>(diagnostics_.Column("bias_accel_x") + i)] = bias_accel_(i);
+    row[static_cast<std::size_t>(diagnostics_.Column("bias_gyro_x") + i)] = inertial_.bias_gyro()(i);
+    row[static_cast<std::size_t>(diagnostics_.Column("bias_accel_x") + i)] = inertial_.bias_accel()(i);
   }
   const auto t6 = Clock::now();
   diagnostics_.Add(t_ref, std::move(row));
@@ -543,24 +412,6 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
                       Seconds(t5, t6), Seconds(t0, t6)});
 }
 
-StateEstimate LidarInertialOdometry::Estimate() const {
-  StateEstimate e;
-  e.t = started_ ? last_.t : context_.t0;
-  if (!started_) {
-    e.X_WB = context_.X_WB0;
-    e.v_WB_W = context_.v_WB0_W;
-    return e;
-  }
-  e.X_WB = BodyPose(current_);
-  const Pose X_IB = context_.X_BI.inverse();
-  e.v_WB_W = current_.v_WI_W + current_.R_WI * (last_.w_I - bias_gyro_).cross(X_IB.translation());
-  const Matrix15d P = preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
-  const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
-  e.covariance = J * P * J.transpose();
-  e.b_g_I = bias_gyro_;
-  e.b_a_I = bias_accel_;
-  e.status = EstimatorStatus::kOk;
-  return e;
-}
+StateEstimate LidarInertialOdometry::Estimate() const { return inertial_.Estimate(); }
 
 }  // namespace gauntlet::estimator

@@ -91,6 +91,28 @@ estimator::EstimatorContext MakeContext(const Scenario& scenario, const sim::Sim
     c.lidars.push_back({lidar.name, sim.MountInBody(lidar.mount), lidar.rate_hz, lidar.min_range_m,
                         lidar.max_range_m, lidar.range_noise_m});
   }
+  for (const sensors::CameraConfig& camera : scenario.sensors.cameras) {
+    estimator::CameraCalibration k;
+    k.name = camera.name;
+    k.right_name = camera.stereo ? camera.right_name : "";
+    k.X_BC = sim.MountInBody(camera.mount) * sensors::CameraInSite();
+    k.width = camera.intrinsics.width;
+    k.height = camera.intrinsics.height;
+    k.fx = camera.intrinsics.fx();
+    k.fy = camera.intrinsics.fy();
+    // The renderer puts the optical axis at (cx, cy) with pixel centres at
+    // half-integers; OpenCV's calibration has them at integers.
+    k.cx = camera.intrinsics.cx() - 0.5;
+    k.cy = camera.intrinsics.cy() - 0.5;
+    k.k1 = camera.distortion.k1;
+    k.k2 = camera.distortion.k2;
+    k.p1 = camera.distortion.p1;
+    k.p2 = camera.distortion.p2;
+    k.k3 = camera.distortion.k3;
+    k.baseline_m = camera.stereo ? camera.baseline_m : 0.0;
+    k.rate_hz = camera.rate_hz;
+    c.cameras.push_back(k);
+  }
   const Pose X_BI = sim.X_BI();
   c.platform = scenario.platform;
   c.X_BI = X_BI;
@@ -143,9 +165,25 @@ json ContextJson(const estimator::EstimatorContext& c) {
                       {"max_range_m", l.max_range_m},
                       {"range_noise_m", l.range_noise_m}});
   }
+  json cameras = json::array();
+  for (const auto& k : c.cameras) {
+    cameras.push_back({{"name", k.name},
+                       {"right_name", k.right_name},
+                       {"X_BC", PoseJson(k.X_BC)},
+                       {"width", k.width},
+                       {"height", k.height},
+                       {"fx", k.fx},
+                       {"fy", k.fy},
+                       {"cx", k.cx},
+                       {"cy", k.cy},
+                       {"distortion", {k.k1, k.k2, k.p1, k.p2, k.k3}},
+                       {"baseline_m", k.baseline_m},
+                       {"rate_hz", k.rate_hz}});
+  }
   return {{"platform", c.platform},
           {"X_BI", PoseJson(c.X_BI)},
           {"lidars", lidars},
+          {"cameras", cameras},
           {"X_WB0", PoseJson(c.X_WB0)},
           {"v_WB0_W", {c.v_WB0_W.x(), c.v_WB0_W.y(), c.v_WB0_W.z()}},
           {"t0_ns", c.t0},
@@ -187,6 +225,28 @@ estimator::EstimatorContext ContextFromJson(const json& j) {
     c.lidars.push_back({l.at("name").get<std::string>(), PoseFromJson(l.at("X_BS")), l.at("rate_hz").get<double>(),
                         l.at("min_range_m").get<double>(), l.at("max_range_m").get<double>(),
                         l.at("range_noise_m").get<double>()});
+  }
+  // Absent in recordings made before cameras were recorded.
+  for (const auto& k : j.value("cameras", json::array())) {
+    estimator::CameraCalibration cam;
+    cam.name = k.at("name").get<std::string>();
+    cam.right_name = k.at("right_name").get<std::string>();
+    cam.X_BC = PoseFromJson(k.at("X_BC"));
+    cam.width = k.at("width").get<int>();
+    cam.height = k.at("height").get<int>();
+    cam.fx = k.at("fx").get<double>();
+    cam.fy = k.at("fy").get<double>();
+    cam.cx = k.at("cx").get<double>();
+    cam.cy = k.at("cy").get<double>();
+    const auto& d = k.at("distortion");
+    cam.k1 = d[0].get<double>();
+    cam.k2 = d[1].get<double>();
+    cam.p1 = d[2].get<double>();
+    cam.p2 = d[3].get<double>();
+    cam.k3 = d[4].get<double>();
+    cam.baseline_m = k.at("baseline_m").get<double>();
+    cam.rate_hz = k.at("rate_hz").get<double>();
+    c.cameras.push_back(cam);
   }
   return c;
 }

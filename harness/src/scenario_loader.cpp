@@ -1269,6 +1269,26 @@ std::vector<EstimatorSpec> ReadEstimators(const Value* v, const Value& root, con
         }
       }
     }
+    if (type->needs_stereo_camera) {
+      const auto stereo = [](const auto& c) { return c.stereo; };
+      if (std::none_of(sensors.cameras.begin(), sensors.cameras.end(), stereo)) {
+        Fail(type_value, m.PathOf("type"), "tracks stereo images: the scenario needs a stereo sensors.camera");
+      }
+      const auto camera = spec.params.find("camera");
+      if (camera != spec.params.end()) {
+        const std::string& wanted = std::get<std::string>(camera->second);
+        const bool known = wanted.empty() || std::any_of(sensors.cameras.begin(), sensors.cameras.end(),
+                                                         [&](const auto& c) { return c.stereo && c.name == wanted; });
+        if (!known) {
+          std::vector<std::string> names;
+          for (const auto& c : sensors.cameras) {
+            if (c.stereo) names.push_back(c.name);
+          }
+          const MapView params(*m.Find("params"), m.PathOf("params"));
+          Fail(params.Require("camera"), params.PathOf("camera"), "no such stereo camera; valid: " + Join(names));
+        }
+      }
+    }
     spec.where = v->items[i].where;
     estimators.push_back(std::move(spec));
   }

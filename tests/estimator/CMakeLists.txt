@@ -23,3 +23,6 @@ gauntlet_test(estimator_lidar_preprocess_test SOURCES lidar_preprocess_test.cpp
 # inside the library; the test sees only its headers).
 gauntlet_test(estimator_learned_imu_test SOURCES learned_imu_test.cpp
               LIBS gauntlet_estimator_learned_imu)
+# The stereo visual odometry engine against a room ray-cast in the test.
+gauntlet_test(estimator_visual_odometry_test SOURCES visual_odometry_test.cpp
+              LIBS gauntlet_estimator_visual)

@@ -10,16 +10,6 @@
 namespace gauntlet::sensors {
 namespace {
 
-// The camera frame C in the mount site's frame S (x forward, y left, z up):
-// z_C = x_S, x_C = -y_S, y_C = -z_S.
-Eigen::Matrix3d R_SC() {
-  Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d(0, -1, 0);
-  R.col(1) = Eigen::Vector3d(0, 0, -1);
-  R.col(2) = Eigen::Vector3d(1, 0, 0);
-  return R;
-}
-
 // The motion sample pair around t and the fraction between them.
 struct Bracket {
   std::size_t k = 0;
@@ -164,7 +154,7 @@ Camera::Camera(const CameraConfig& config, const std::string& mjcf, const std::s
   config.Validate();
   impl_ = std::make_unique<Impl>(config, seed);
   Impl& s = *impl_;
-  s.X_BC = X_BS * MakePose(R_SC(), Eigen::Vector3d::Zero());
+  s.X_BC = X_BS * CameraInSite();
   s.X_C0C1 = MakePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(config.baseline_m, 0.0, 0.0));
   s.render_intrinsics = config.intrinsics;
   if (!config.distortion.none()) {

@@ -104,6 +104,15 @@ void CameraConfig::Validate(const SourceLocation& where, std::string_view path) 
         frame_drop_probability, "must be in [0, 1]");
 }
 
+Pose CameraInSite() {
+  // z_C = x_S, x_C = -y_S, y_C = -z_S.
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, -1, 0);
+  R.col(1) = Eigen::Vector3d(0, 0, -1);
+  R.col(2) = Eigen::Vector3d(1, 0, 0);
+  return MakePose(R, Eigen::Vector3d::Zero());
+}
+
 std::vector<std::string> CameraPresetNames() { return {"mono_640x480", "stereo_640x480", "stereo_752x480"}; }
 
 CameraConfig CameraPreset(const std::string& preset) {

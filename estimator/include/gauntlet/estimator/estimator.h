@@ -30,6 +30,26 @@ struct LidarCalibration {
   double range_noise_m = 0.0;       // 1σ range noise from the datasheet, m
 };
 
+// A camera or stereo pair as its calibration describes it. The camera frame
+// C is OpenCV's (x right, y down, z along the optical axis); a stereo pair is
+// rectified: the right camera sits baseline_m along +x_C of the left with the
+// same intrinsics and orientation.
+struct CameraCalibration {
+  std::string name;                // left / mono stream, as in CameraFrame::sensor
+  std::string right_name;          // right stream of a stereo pair; empty for a mono camera
+  Pose X_BC = Pose::Identity();    // left camera in body (extrinsic calibration)
+  int width = 0;                   // px
+  int height = 0;                  // px
+  double fx = 0.0, fy = 0.0;       // focal lengths, px
+  double cx = 0.0, cy = 0.0;       // principal point, px from the top-left corner
+  // Radial-tangential (Brown-Conrady, OpenCV's order) distortion of the
+  // delivered images.
+  double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+  double baseline_m = 0.0;         // m; 0 for a mono camera
+  double rate_hz = 0.0;            // frames per second
+  bool stereo() const { return !right_name.empty(); }
+};
+
 // What a robot knows before it moves: its calibration and its start state.
 struct EstimatorContext {
   std::string platform;          // the robot's type (ugv, quadrotor, ...): a learned model's head
@@ -56,6 +76,8 @@ struct EstimatorContext {
   Eigen::Vector3d v_WB0_W = Eigen::Vector3d::Zero();
   // The robot's LiDARs, in the scenario's order.
   std::vector<LidarCalibration> lidars;
+  // The robot's cameras, in the scenario's order.
+  std::vector<CameraCalibration> cameras;
 };
 
 
@@ -106,6 +128,9 @@ struct EstimatorType {
   // It registers LiDAR scans: a scenario must have a LiDAR, and a string
   // parameter `lidar`, when set, must name one.
   bool needs_lidar = false;
+  // It tracks stereo images: a scenario must have a stereo camera, and a
+  // string parameter `camera`, when set, must name one.
+  bool needs_stereo_camera = false;
 };
 
 // Every estimator type the factory can create.

@@ -44,6 +44,7 @@
 #include "gauntlet/estimator/deskew.h"
 #include "gauntlet/estimator/estimator.h"
 #include "gauntlet/estimator/imu_preintegration.h"
+#include "gauntlet/estimator/inertial_filter.h"
 #include "gauntlet/estimator/lidar_observability.h"
 #include "gauntlet/estimator/lidar_preprocess.h"
 #include "gauntlet/estimator/scan_registration.h"
@@ -113,14 +114,8 @@ class LidarInertialOdometry final : public Estimator {
   const DiagnosticsTable* UpdateTiming() const override { return &timing_; }
 
  private:
-  // The body pose of an IMU navigation state.
-  Pose BodyPose(const NavState& state) const;
-  // d[ρ_B, φ_B]/d[δφ, δv, δp, δb_g, δb_a] at an IMU state (6×15).
-  Eigen::Matrix<double, 6, 15> PoseJacobian(const NavState& state) const;
-  // Restarts propagation from `state` at time t with covariance P.
-  void Reset(const NavState& state, const Matrix15d& P, Timestamp t);
-  // Static initialisation of the biases once the window is complete.
-  void FinishStaticInit();
+  // Starts the sweep poses again at the filter's restart.
+  void RestartSweep();
   // Correspondences of the downsampled scan at a body pose hypothesis;
   // `planes` (optional) receives the point-to-plane ones for the
   // observability analysis.
@@ -131,22 +126,12 @@ class LidarInertialOdometry final : public Estimator {
   LioParams params_;
   EstimatorContext context_;
   LidarCalibration lidar_;
-  ImuNoise noise_;
 
-  bool started_ = false;
-  ImuSample last_;
-  // Propagation: the state at the last update, its covariance, and the IMU
-  // since then.
-  NavState state_k_;
-  Matrix15d P_k_ = Matrix15d::Zero();
-  Eigen::Vector3d bias_gyro_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d bias_accel_ = Eigen::Vector3d::Zero();
-  std::optional<ImuPreintegration> preintegration_;
-  NavState current_;                    // propagated to last_.t
-  std::deque<StampedPose> sweep_poses_;  // X_WS at each IMU sample since the last update
-
-  bool initialised_ = false;            // static window done (or skipped)
-  std::vector<ImuSample> static_window_;
+  InertialFilter inertial_;
+  // X_WS at each IMU sample since the last restart of the propagation (for
+  // deskew), and the filter's restart count they follow.
+  std::deque<StampedPose> sweep_poses_;
+  int sweep_resets_ = -1;
 
   // The maps' frame O: the start position, z up, x along the start heading.
   Pose X_WO_ = Pose::Identity();

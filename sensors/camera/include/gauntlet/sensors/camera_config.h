@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "gauntlet/core/error.h"
+#include "gauntlet/core/frames.h"
 #include "gauntlet/sensors/camera_image.h"
 #include "gauntlet/sensors/camera_renderer.h"
 
@@ -63,6 +64,10 @@ struct CameraConfig {
   // Throws InputError("file:line:col: <path>.<field> = value: rule").
   void Validate(const SourceLocation& where = {}, std::string_view path = "sensors.camera") const;
 };
+
+// The left camera's frame C in its mount site's frame (the rotation of the
+// file comment, no offset).
+Pose CameraInSite();
 
 // The preset names, sorted.
 std::vector<std::string> CameraPresetNames();
