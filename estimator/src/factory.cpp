@@ -14,13 +14,18 @@ const std::vector<EstimatorType>& EstimatorTypes() {
       {"imu_dead_reckoning",
        "strapdown IMU integration from the known initial state, no correction", {}},
       {"super_odometry",
-       "LiDAR-inertial odometry with adaptive feature selection, adaptive state direction, "
-       "obscurant filtering and adaptive scale (Super Odometry levels 1-2)",
-       LioParamSpecs(true), true},
+       "LiDAR-visual-inertial odometry with adaptive feature selection, adaptive state direction, "
+       "obscurant filtering, adaptive scale and adaptive engine selection (Super Odometry levels 1-3; vision "
+       "with a stereo camera)",
+       LioParamSpecs(LioVariant::kSuperOdometry), true},
       {"lio_no_adaptation",
        "the same LiDAR-inertial odometry with every adaptation off: unit residual weights, "
-       "no direction priors, no obscurant filter, fixed scale",
-       LioParamSpecs(false), true},
+       "no direction priors, no obscurant filter, fixed scale, no vision",
+       LioParamSpecs(LioVariant::kNoAdaptation), true},
+      {"fixed_weight_fusion",
+       "the engines of super_odometry (LiDAR, stereo vision, IMU) fused with fixed weights: no direction split, "
+       "no engine selection",
+       LioParamSpecs(LioVariant::kFixedWeightFusion), true, true},
       {"learned_imu",
        "the learned inertial odometry alone: gyro attitude, network velocity per 1 s window (Super Odometry "
        "level 4, no exteroception)",
@@ -50,14 +55,16 @@ std::unique_ptr<Estimator> CreateEstimator(const std::string& type, const std::s
                                            const ParamMap& params,
                                            const EstimatorContext& context) {
   if (type == "imu_dead_reckoning") return std::make_unique<ImuDeadReckoning>(name, context);
-  if (type == "super_odometry" || type == "lio_no_adaptation") {
-    const bool adaptive = type == "super_odometry";
+  if (type == "super_odometry" || type == "lio_no_adaptation" || type == "fixed_weight_fusion") {
+    const LioVariant variant = type == "super_odometry"      ? LioVariant::kSuperOdometry
+                               : type == "lio_no_adaptation" ? LioVariant::kNoAdaptation
+                                                             : LioVariant::kFixedWeightFusion;
     // Parameters not given take their defaults (the scenario loader fills
     // them in; a caller building its own map may leave them out).
     ParamMap filled;
-    for (const ParamSpec& spec : LioParamSpecs(adaptive)) filled[spec.name] = spec.default_value;
+    for (const ParamSpec& spec : LioParamSpecs(variant)) filled[spec.name] = spec.default_value;
     for (const auto& [key, value] : params) filled[key] = value;
-    return std::make_unique<LidarInertialOdometry>(name, LioParamsFrom(filled, adaptive), context);
+    return std::make_unique<LidarInertialOdometry>(name, LioParamsFrom(filled, variant), context);
   }
   if (type == "vio") {
     ParamMap filled;

@@ -36,7 +36,7 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
 
-std::vector<ParamSpec> LioParamSpecs(bool adaptive) {
+std::vector<ParamSpec> LioParamSpecs(LioVariant variant) {
   const LioParams d;
   std::vector<ParamSpec> specs = {
       {"lidar", std::string(), 0, 0, "name of the LiDAR to use; empty takes the first"},
@@ -86,26 +86,67 @@ std::vector<ParamSpec> LioParamSpecs(bool adaptive) {
       {"static_init_s", d.static_init_s, 0.0, 10.0,
        "IMU data at rest at the start used to initialise the biases, s; 0 disables"},
   };
-  if (adaptive) {
+  const LioParams defaults;
+  if (variant == LioVariant::kSuperOdometry) {
     const std::vector<ParamSpec> switches = {
-        {"adaptive_feature_selection", true, 0, 0, "weight residuals by the PCA shape of their neighbourhood"},
+        {"adaptive_feature_selection", true, 0, 0,
+         "weight LiDAR residuals by the PCA shape of their neighbourhood and visual tracks by their "
+         "tracking-Hessian covariance, keeping the informative ones"},
         {"adaptive_state_direction", true, 0, 0,
-         "weak axes take LiDAR information scaled by gamma and the inertial prior's by 1 - gamma"},
+         "weak axes take LiDAR information scaled by gamma and the prior's (inertial and visual) by 1 - gamma"},
         {"obscurant_filter", true, 0, 0, "drop returns from smoke, fog and dust before registration"},
         {"adaptive_scale", true, 0, 0, "scan voxel and neighbour radius follow the scale of the scene"},
+        {"vision", true, 0, 0, "fuse the stereo visual odometry when the scenario has a stereo camera"},
+        {"engine_selection", true, 0, 0,
+         "switch an engine off when its contribution stays low, and on when it recovers"},
+        {"engine_min_contribution", defaults.selection.min_contribution, 0.001, 0.999,
+         "an engine contributing less than this share of the information on every axis is low"},
+        {"engine_off_window_s", defaults.selection.off_window_s, 0.1, 60.0,
+         "an engine low for this long is switched off, s"},
+        {"engine_on_window_s", defaults.selection.on_window_s, 0.1, 60.0,
+         "an engine off whose would-be contribution stays above the threshold this long is switched on, s"},
     };
     specs.insert(specs.begin() + 1, switches.begin(), switches.end());
+  }
+  if (variant != LioVariant::kNoAdaptation) {
+    for (const ParamSpec& spec : VisualTrackerParamSpecs()) specs.push_back(spec);
   }
   return specs;
 }
 
-LioParams LioParamsFrom(const ParamMap& m, bool adaptive) {
+LioParams LioParamsFrom(const ParamMap& m, LioVariant variant) {
   LioParams p;
   p.lidar = std::get<std::string>(m.at("lidar"));
-  p.adaptive_feature_selection = adaptive && std::get<bool>(m.at("adaptive_feature_selection"));
-  p.adaptive_state_direction = adaptive && std::get<bool>(m.at("adaptive_state_direction"));
-  p.obscurant_filter = adaptive && std::get<bool>(m.at("obscurant_filter"));
-  p.adaptive_scale = adaptive && std::get<bool>(m.at("adaptive_scale"));
+  const auto flag = [&](const char* key) { return std::get<bool>(m.at(key)); };
+  switch (variant) {
+    case LioVariant::kSuperOdometry:
+      p.adaptive_feature_selection = flag("adaptive_feature_selection");
+      p.adaptive_state_direction = flag("adaptive_state_direction");
+      p.obscurant_filter = flag("obscurant_filter");
+      p.adaptive_scale = flag("adaptive_scale");
+      p.vision = flag("vision");
+      p.engine_selection = flag("engine_selection");
+      p.selection.min_contribution = Num(m, "engine_min_contribution");
+      p.selection.off_window_s = Num(m, "engine_off_window_s");
+      p.selection.on_window_s = Num(m, "engine_on_window_s");
+      break;
+    case LioVariant::kNoAdaptation:
+      p.adaptive_feature_selection = p.adaptive_state_direction = p.obscurant_filter = p.adaptive_scale = false;
+      p.vision = p.engine_selection = false;
+      break;
+    case LioVariant::kFixedWeightFusion:
+      // The same engines, their own front-end adaptations included; fixed
+      // weights: no direction split, no selection.
+      p.adaptive_feature_selection = p.obscurant_filter = p.adaptive_scale = true;
+      p.adaptive_state_direction = false;
+      p.vision = true;
+      p.engine_selection = false;
+      break;
+  }
+  if (variant != LioVariant::kNoAdaptation) {
+    p.visual = VisualTrackerParamsFrom(m);
+    p.visual.visual.adaptive_feature_selection = p.adaptive_feature_selection;
+  }
   p.observability.weak_confidence_threshold = Num(m, "weak_confidence_threshold");
   p.observability.max_condition = Num(m, "weak_max_condition");
   p.observability.moment_scale_m = Num(m, "moment_scale_m");
@@ -152,9 +193,14 @@ std::vector<std::string> DiagnosticColumns() {
         "obscurant_fraction", "points_downsampled", "edge_points", "median_range_m", "scan_voxel_m",
         "neighbour_radius_m", "moment_scale_m", "map_voxels", "edge_map_voxels", "registration", "outer_iterations", "solver_iterations",
         "final_cost", "correction_m", "correction_rad", "deskew_outside", "bias_gyro_x", "bias_gyro_y",
-        "bias_gyro_z", "bias_accel_x", "bias_accel_y", "bias_accel_z"}) {
+        "bias_gyro_z", "bias_accel_x", "bias_accel_y", "bias_accel_z", "lidar_on", "vision_on", "vision_frames",
+        "vision_applied", "vision_inliers"}) {
     c.push_back(name);
   }
+  // Each engine's share of the posterior information per axis (vision: the
+  // mean over its frames since the previous scan).
+  for (std::string_view axis : kAxisNames) c.push_back("lidar_weight_" + std::string(axis));
+  for (std::string_view axis : kAxisNames) c.push_back("vision_weight_" + std::string(axis));
   return c;
 }
 
@@ -167,7 +213,11 @@ std::vector<std::string> TimingColumns() {
 
 LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& params,
                                              const EstimatorContext& context)
-    : name_(std::move(name)), params_(params), context_(context), inertial_(context, params.static_init_s), map_(params.map), edge_map_(params.map) {
+    : name_(std::move(name)), params_(params), context_(context), inertial_(context, params.static_init_s),
+      lidar_switch_("lidar", params.selection),
+      vision_switch_("vision", params.selection),
+      map_(params.map),
+      edge_map_(params.map) {
   if (context_.lidars.empty()) {
     throw InputError("estimator " + name_ + ": needs a LiDAR; the scenario has none (sensors.lidar)");
   }
@@ -188,6 +238,13 @@ LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& 
   params_.observability.Validate({}, path);
   params_.obscurants.Validate({}, path);
   params_.registration.Validate({}, path);
+  params_.selection.Validate(path);
+  // Vision with the named stereo camera, or the first one when there is one.
+  const bool has_stereo = std::any_of(context_.cameras.begin(), context_.cameras.end(),
+                                      [](const CameraCalibration& c) { return c.stereo(); });
+  if (params_.vision && (has_stereo || !params_.visual.camera.empty())) {
+    tracker_ = std::make_unique<VisualTracker>(name_, params_.visual, context_);
+  }
   diagnostics_.columns = DiagnosticColumns();
   timing_.columns = TimingColumns();
   // The maps live in the start frame: the start position, z up, x along the
@@ -205,8 +262,36 @@ void LidarInertialOdometry::RestartSweep() {
   sweep_poses_.push_back({inertial_.time(), inertial_.PredictedPose() * lidar_.X_BS});
 }
 
+void LidarInertialOdometry::ShiftSweep(const Pose& correction) {
+  for (StampedPose& p : sweep_poses_) p.X_WS = correction * p.X_WS;
+  sweep_resets_ = inertial_.resets();
+  sweep_poses_.push_back({inertial_.time(), inertial_.PredictedPose() * lidar_.X_BS});
+}
+
+void LidarInertialOdometry::AddImage(const CameraFrame& frame) {
+  if (!tracker_) return;
+  std::optional<VisualUpdate> u = tracker_->AddImage(frame, inertial_);
+  if (!u) return;
+  if (u->measured && !u->rejected) vision_information_ += u->information.diagonal().cwiseMax(0.0);
+  ++vision_frames_;
+  vision_inliers_ = u->engine.inliers;
+  if (vision_switch_.on()) {
+    const Pose X_pred = inertial_.PredictedPose();
+    tracker_->Apply(*u, inertial_);
+    if (u->applied) {
+      ++vision_applied_;
+      // The sweep so far moves with the correction (a reset would lose
+      // the poses of its earlier rays).
+      if (!sweep_poses_.empty() && sweep_poses_.back().t == inertial_.time()) sweep_poses_.pop_back();
+      ShiftSweep(inertial_.PredictedPose() * X_pred.inverse());
+    }
+  }
+  tracker_->Finish(*u, inertial_);
+}
+
 void LidarInertialOdometry::AddImu(const ImuSample& sample) {
   if (!inertial_.AddImu(sample)) return;
+  if (tracker_) tracker_->FollowImu(inertial_);
   if (inertial_.resets() != sweep_resets_) {
     RestartSweep();
     return;
@@ -326,6 +411,8 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   auto t4 = t3, t5 = t3;
   Pose X_WB = X_pred;
   set("registration", kRegistrationSkipped);
+  Vector6d lidar_information = Vector6d::Zero();
+  bool lidar_applied = false;
   if (inertial_.initialised() && map_.num_voxels() > 0 && scan_S_.size() + edges_S_.size() >= kMinScanPoints) {
     // 4. Associate at the prediction; the adaptive state direction.
     std::vector<PlaneCorrespondence> planes;
@@ -378,17 +465,27 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
     set("final_cost", result.final_cost);
     t5 = Clock::now();
 
-    // 6. Condition the full state on the registered pose.
+    // The LiDAR's information per axis: the solution's less the (scaled)
+    // prior's.
     if (result.status == RegistrationStatus::kOk) {
+      const Matrix6d prior_used = split ? ScaleInformation(prior.information, split->prior) : prior.information;
+      lidar_information = (result.information - prior_used).diagonal().cwiseMax(0.0);
+    }
+
+    // 6. Condition the full state on the registered pose (unless the engine
+    // selection has switched the LiDAR off).
+    if (result.status == RegistrationStatus::kOk && lidar_switch_.on()) {
       const Vector6d delta = PoseMinus(result.X_WB, X_pred);
       set("correction_m", delta.head<3>().norm());
       set("correction_rad", delta.tail<3>().norm());
       inertial_.ConditionOnPose(result.X_WB, result.covariance);
       RestartSweep();
+      if (tracker_) tracker_->Shift(inertial_, inertial_.PredictedPose() * X_pred.inverse());
       X_WB = result.X_WB;
+      lidar_applied = true;
     }
   }
-  if (!inertial_.initialised() || map_.num_voxels() == 0 || row[static_cast<std::size_t>(diagnostics_.Column("registration"))] == 0.0) {
+  if (!inertial_.initialised() || map_.num_voxels() == 0 || lidar_applied) {
     // 7. The map: the scan at its registered pose (or, before the first
     // registration, at the prediction).
     const Pose X_OS = X_OW_ * X_WB * lidar_.X_BS;
@@ -400,6 +497,33 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
     for (const Eigen::Vector3d& p : edges_S_) p_O.push_back(X_OS * p);
     edge_map_.Update(p_O, X_OS.translation(), t_ref);
   }
+  // The engines' weights per axis over this scan period: the LiDAR's
+  // information at this scan against vision's over the frames since the
+  // previous one (engine_selection.h), applied or not (an engine switched
+  // off still measures what it would bring). Then the switches.
+  const Vector6d lidar_contribution = Contribution(lidar_information, vision_information_);
+  const Vector6d vision_contribution = Contribution(vision_information_, lidar_information);
+  if (params_.engine_selection && inertial_.initialised() && map_.num_voxels() > 0) {
+    if (auto event = lidar_switch_.Update(t_ref, lidar_contribution.maxCoeff())) events_.push_back(std::move(*event));
+    if (tracker_) {
+      if (auto event = vision_switch_.Update(t_ref, vision_contribution.maxCoeff())) {
+        events_.push_back(std::move(*event));
+      }
+    }
+  }
+  set("lidar_on", lidar_switch_.on() ? 1.0 : 0.0);
+  set("vision_on", tracker_ ? (vision_switch_.on() ? 1.0 : 0.0) : kNaN);
+  set("vision_frames", vision_frames_);
+  set("vision_applied", vision_applied_);
+  set("vision_inliers", tracker_ ? vision_inliers_ : kNaN);
+  for (int i = 0; i < 6; ++i) {
+    const std::string axis(kAxisNames[static_cast<std::size_t>(i)]);
+    row[static_cast<std::size_t>(diagnostics_.Column("lidar_weight_" + axis))] = lidar_contribution(i);
+    row[static_cast<std::size_t>(diagnostics_.Column("vision_weight_" + axis))] =
+        tracker_ ? vision_contribution(i) : kNaN;
+  }
+  vision_information_.setZero();
+  vision_frames_ = vision_applied_ = 0;
   set("map_voxels", static_cast<double>(map_.num_voxels()));
   set("edge_map_voxels", static_cast<double>(edge_map_.num_voxels()));
   for (int i = 0; i < 3; ++i) {

@@ -73,7 +73,8 @@ AssertionOutcome EvaluateAssertion(const Assertion& a, const std::string& estima
   const char* op = is_max ? "<=" : ">=";
 
   // The quantity per seed: the metric, or its ratio to the other estimator's.
-  std::string quantity = estimator.empty() ? a.metric : a.metric + "[" + estimator + "]";
+  const std::string owner = a.engine.empty() ? estimator : estimator + ":" + a.engine;
+  std::string quantity = owner.empty() ? a.metric : a.metric + "[" + owner + "]";
   std::vector<double> per_seed = values_per_seed;
   if (!a.max_ratio_to.empty()) {
     if (other_values_per_seed == nullptr ||

@@ -38,6 +38,7 @@
 #include "gauntlet/reports/report_json.h"
 #include "gauntlet/reports/text_file.h"
 #include "gauntlet/eval/diagnostics_metrics.h"
+#include "gauntlet/eval/engine_metrics.h"
 #include "gauntlet/harness/alignment_reference.h"
 #include "gauntlet/reports/diagnostics_csv.h"
 #include "gauntlet/reports/tum.h"
@@ -68,6 +69,9 @@ struct SeedRun {
   std::vector<Trajectory> estimates;           // one per scenario estimator
   std::vector<DiagnosticsTable> diagnostics;   // one per scenario estimator (may be empty)
   std::vector<DiagnosticsTable> timing;        // one per scenario estimator (may be empty)
+  // One per scenario estimator: its engine switches, none for an estimator
+  // without engine selection.
+  std::vector<std::optional<std::vector<EngineEvent>>> engine_events;
   std::vector<ImuSample> imu;                  // the measured IMU stream
   estimator::EstimatorContext context;         // what the estimators were told
   std::vector<LidarScanRecord> lidar_scans;    // every LiDAR's scans, in arrival order
@@ -291,6 +295,13 @@ class EstimatorBank {
   std::vector<DiagnosticsTable> Diagnostics() const {
     std::vector<DiagnosticsTable> out;
     for (const auto& e : estimators_) out.push_back(e->UpdateDiagnostics() ? *e->UpdateDiagnostics() : DiagnosticsTable{});
+    return out;
+  }
+  std::vector<std::optional<std::vector<EngineEvent>>> EngineEvents() const {
+    std::vector<std::optional<std::vector<EngineEvent>>> out;
+    for (const auto& e : estimators_) {
+      out.push_back(e->EngineEvents() ? std::optional(*e->EngineEvents()) : std::nullopt);
+    }
     return out;
   }
   std::vector<DiagnosticsTable> Timing() const {
@@ -524,6 +535,7 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
   run.estimates = bank->TakeTrajectories();
   run.diagnostics = bank->Diagnostics();
   run.timing = bank->Timing();
+  run.engine_events = bank->EngineEvents();
   run.camera_frames = cameras.TakeRecords();
   run.thumbnails = cameras.TakeThumbnails();
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -734,6 +746,7 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
   report.config = ScenarioToJson(scenario);
   report.metric_definitions = eval::MetricDefinitions();
   for (const auto& [name, text] : eval::DiagnosticsMetricDefinitions()) report.metric_definitions[name] = text;
+  for (const auto& [name, text] : eval::EngineMetricDefinitions()) report.metric_definitions[name] = text;
   report.timing.wall_s = wall_s;
   for (const auto& run : runs) {
     report.seeds.push_back(run.seed);
@@ -767,6 +780,8 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
       seed_result.estimate = std::move(run.estimates[e]);
       seed_result.diagnostics = std::move(run.diagnostics[e]);
       seed_result.timing = std::move(run.timing[e]);
+      seed_result.engine_selection = run.engine_events[e].has_value();
+      if (run.engine_events[e]) seed_result.engine_events = std::move(*run.engine_events[e]);
       result.seeds.push_back(std::move(seed_result));
     }
     report.estimators.push_back(std::move(result));
@@ -814,6 +829,19 @@ reports::RunReport Evaluate(const Scenario& scenario, std::vector<SeedRun>& runs
         const auto& est = report.estimators[e];
         if (est.name != name) continue;
         for (std::size_t s = 0; s < runs.size(); ++s) {
+          if (eval::IsEngineMetric(a.metric)) {
+            // NaN for an estimator without engine selection.
+            const auto& seed = est.seeds[s];
+            const auto window = a.window.kind == eval::Window::Kind::kWhole
+                                    ? std::vector<eval::Interval>{}
+                                    : WindowIntervals(a.window, scenario, world, runs[s].truth);
+            const Timestamp start = runs[s].truth.empty() ? 0 : runs[s].truth.front().t;
+            const Timestamp end = runs[s].truth.empty() ? 0 : runs[s].truth.back().t;
+            values.push_back(seed.engine_selection
+                                 ? eval::EngineMetrics(seed.engine_events, a.engine, start, end, window).at(a.metric)
+                                 : std::numeric_limits<double>::quiet_NaN());
+            continue;
+          }
           if (a.window.kind == eval::Window::Kind::kWhole) {
             // Diagnostics metrics of an estimator without diagnostics: NaN.
             const auto found = est.seeds[s].metrics.find(a.metric);
@@ -996,6 +1024,7 @@ Catalog BuildCatalog() {
   catalog.metrics = eval::MetricNames();
   for (const auto& m : eval::DiagnosticsMetricNames()) catalog.metrics.push_back(m);
   for (const auto& m : SensorMetricNames()) catalog.metrics.push_back(m);
+  for (const auto& m : eval::EngineMetricNames()) catalog.metrics.push_back(m);
   return catalog;
 }
 
@@ -1340,6 +1369,7 @@ reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
     run.estimates = bank.TakeTrajectories();
     run.diagnostics = bank.Diagnostics();
     run.timing = bank.Timing();
+    run.engine_events = bank.EngineEvents();
     if (picker) run.thumbnails = picker->Take();
     runs.push_back(std::move(run));
   }

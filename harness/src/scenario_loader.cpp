@@ -24,6 +24,7 @@
 
 #include "gauntlet/core/error.h"
 #include "gauntlet/core/time.h"
+#include "gauntlet/eval/engine_metrics.h"
 
 namespace gauntlet::harness {
 namespace {
@@ -1274,6 +1275,9 @@ std::vector<EstimatorSpec> ReadEstimators(const Value* v, const Value& root, con
       if (std::none_of(sensors.cameras.begin(), sensors.cameras.end(), stereo)) {
         Fail(type_value, m.PathOf("type"), "tracks stereo images: the scenario needs a stereo sensors.camera");
       }
+    }
+    // A `camera` parameter (vio, super_odometry's vision) names a stereo camera.
+    {
       const auto camera = spec.params.find("camera");
       if (camera != spec.params.end()) {
         const std::string& wanted = std::get<std::string>(camera->second);
@@ -1456,6 +1460,18 @@ eval::Window ReadWindow(const Value& v, const std::string& path, const Scenario&
   return window;
 }
 
+eval::Stat ReadStat(const Value& stat, const std::string& path) {
+  const std::string name = ReadString(stat, path);
+  const auto found = std::find_if(std::begin(kStats), std::end(kStats),
+                                  [&](const StatInfo& info) { return name == info.name; });
+  if (found == std::end(kStats)) {
+    std::vector<std::string> names;
+    for (const StatInfo& info : kStats) names.push_back(info.name);
+    Fail(stat, path, "unknown stat; valid: " + Join(names, false));
+  }
+  return found->stat;
+}
+
 std::vector<eval::Assertion> ReadExpect(const Value* v, const Scenario& s, const Catalog& catalog) {
   std::vector<eval::Assertion> expect;
   if (v == nullptr) return expect;
@@ -1463,16 +1479,59 @@ std::vector<eval::Assertion> ReadExpect(const Value* v, const Scenario& s, const
   for (std::size_t i = 0; i < v->items.size(); ++i) {
     const Value& item = v->items[i];
     const MapView m(item, Index("expect", i));
-    m.AllowOnly(
-        {"metric", "estimator", "max", "min", "window", "stat", "max_ratio_to", "min_rate"});
     eval::Assertion a;
-    const Value& metric = m.Require("metric");
-    a.metric = ReadString(metric, m.PathOf("metric"));
-    if (!Contains(catalog.metrics, a.metric)) {
-      Fail(metric, m.PathOf("metric"), "unknown metric; valid: " + Join(catalog.metrics));
+    if (const Value* event = m.Find("event")) {
+      // An engine event: {event: engine_off | engine_on, engine, estimator,
+      // within_s, after: <degradation>}, the delay from the degradation's
+      // start (off) or end (on) bounded by within_s.
+      m.AllowOnly({"event", "engine", "estimator", "within_s", "after", "stat", "min_rate"});
+      const std::string kind = ReadString(*event, m.PathOf("event"));
+      if (kind != "engine_off" && kind != "engine_on") {
+        Fail(*event, m.PathOf("event"), "unknown event; valid: engine_off, engine_on");
+      }
+      a.metric = kind == "engine_off" ? "engine_off_delay_s" : "engine_on_delay_s";
+      a.max = ReadNumber(m.Require("within_s"), m.PathOf("within_s"), AboveUpTo(0.0, kMaxDurationS));
+      const Value& after = m.Require("after");
+      a.window.kind = eval::Window::Kind::kDuring;
+      a.window.name = ReadString(after, m.PathOf("after"));
+      std::vector<std::string> events;
+      for (const DegradationEvent& e : s.degradations) events.push_back(e.name);
+      if (!Contains(events, a.window.name)) Fail(after, m.PathOf("after"), "unknown event; valid: " + Join(events));
+    } else {
+      m.AllowOnly({"metric", "estimator", "engine", "max", "min", "window", "stat", "max_ratio_to", "min_rate"});
+      const Value& metric = m.Require("metric");
+      a.metric = ReadString(metric, m.PathOf("metric"));
+      if (!Contains(catalog.metrics, a.metric)) {
+        Fail(metric, m.PathOf("metric"), "unknown metric; valid: " + Join(catalog.metrics));
+      }
     }
     if (const Value* e = m.Find("estimator"))
       a.estimator = ReadEstimatorRef(*e, m.PathOf("estimator"), s);
+    if (eval::IsEngineMetric(a.metric)) {
+      // The engine of an engine metric, and an estimator that selects engines.
+      const Value& engine = m.Require("engine");
+      a.engine = ReadString(engine, m.PathOf("engine"));
+      if (a.engine != "lidar" && a.engine != "vision") Fail(engine, m.PathOf("engine"), "unknown engine; valid: lidar, vision");
+      if (a.estimator.empty()) Fail(item, m.path(), "an engine metric must name its estimator (estimator: <name>)");
+      const auto spec = std::find_if(s.estimators.begin(), s.estimators.end(),
+                                     [&](const EstimatorSpec& e) { return e.name == a.estimator; });
+      if (spec->type != "super_odometry") {
+        Fail(*m.Find("estimator"), m.PathOf("estimator"),
+             "estimator " + a.estimator + " is of type " + spec->type + ": only super_odometry selects engines");
+      }
+    } else if (const Value* engine = m.Find("engine")) {
+      Fail(*engine, m.PathOf("engine"), "only valid with an engine metric (" + Join(eval::EngineMetricNames()) + ")");
+    }
+    if (m.Find("event") != nullptr) {
+      a.where = item.where;
+      if (const Value* stat = m.Find("stat")) a.stat = ReadStat(*stat, m.PathOf("stat"));
+      if (const Value* rate = m.Find("min_rate")) {
+        if (a.stat != eval::Stat::kPassRate) Fail(*rate, m.PathOf("min_rate"), "only valid with stat: pass_rate");
+        a.min_rate = ReadNumber(*rate, m.PathOf("min_rate"), Closed(0.0, 1.0));
+      }
+      expect.push_back(std::move(a));
+      continue;
+    }
 
     const Value* max = m.Find("max");
     const Value* min = m.Find("min");
@@ -1486,17 +1545,7 @@ std::vector<eval::Assertion> ReadExpect(const Value* v, const Scenario& s, const
     if (const Value* w = m.Find("window"))
       a.window = ReadWindow(*w, m.PathOf("window"), s, catalog);
 
-    if (const Value* stat = m.Find("stat")) {
-      const std::string name = ReadString(*stat, m.PathOf("stat"));
-      const auto found = std::find_if(std::begin(kStats), std::end(kStats),
-                                      [&](const StatInfo& info) { return name == info.name; });
-      if (found == std::end(kStats)) {
-        std::vector<std::string> names;
-        for (const StatInfo& info : kStats) names.push_back(info.name);
-        Fail(*stat, m.PathOf("stat"), "unknown stat; valid: " + Join(names, false));
-      }
-      a.stat = found->stat;
-    }
+    if (const Value* stat = m.Find("stat")) a.stat = ReadStat(*stat, m.PathOf("stat"));
 
     if (const Value* other = m.Find("max_ratio_to")) {
       a.max_ratio_to = ReadEstimatorRef(*other, m.PathOf("max_ratio_to"), s);

@@ -687,6 +687,23 @@ std::string TimelineTable(const RunReport& report) {
   return html;
 }
 
+// Every engine switch of the first seed (adaptive engine selection).
+std::string EngineEventTable(const RunReport& report) {
+  std::string rows;
+  for (const EstimatorResult& e : report.estimators) {
+    if (e.seeds.empty()) continue;
+    for (const EngineEvent& event : e.seeds.front().engine_events) {
+      rows += "<tr><td>" + EscapeXml(e.name) + "</td><td class=\"num\">" + FormatDouble("%.2f", ToSeconds(event.t)) +
+              "</td><td>" + EscapeXml(event.engine) + "</td><td>" + (event.on ? "on" : "off") + "</td><td>" +
+              EscapeXml(event.reason) + "</td></tr>\n";
+    }
+  }
+  if (rows.empty()) return "";
+  return "<h3>Engine switches</h3>\n<table>\n<tr><th>estimator</th><th>t [s]</th><th>engine</th><th>switch</th>"
+         "<th>reason</th></tr>\n" +
+         rows + "</table>\n";
+}
+
 // RFC 4648 base64, for images inlined as data URIs.
 std::string Base64(const std::vector<std::uint8_t>& bytes) {
   static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -802,7 +819,7 @@ std::string HtmlReportText(const RunReport& report) {
     html += "<p class=\"note\">The first frame at or after the start and the end of each degradation.</p>\n";
     html += FrameStrip(report);
   }
-  html += "<h2>Timeline</h2>\n" + TimelineTable(report);
+  html += "<h2>Timeline</h2>\n" + TimelineTable(report) + EngineEventTable(report);
   html += "<h2>Metric definitions</h2>\n" + DefinitionTable(report);
   html += "<details>\n<summary>Scenario configuration (resolved)</summary>\n<pre>" +
           EscapeXml(report.config.dump(2, ' ', false, nlohmann::json::error_handler_t::replace)) +

@@ -52,6 +52,19 @@ json EstimatorJson(const EstimatorResult& estimator) {
     status[std::to_string(seed.seed)] = std::move(counts);
   }
   out["status_counts_by_seed"] = std::move(status);
+  // Engine switches (adaptive engine selection), per seed, in time order.
+  json events = json::object();
+  for (const EstimatorSeedResult& seed : estimator.seeds) {
+    json list = json::array();
+    for (const EngineEvent& e : seed.engine_events) {
+      list.push_back({{"t_s", ToSeconds(e.t)}, {"engine", e.engine}, {"switch", e.on ? "on" : "off"},
+                      {"reason", e.reason}});
+    }
+    events[std::to_string(seed.seed)] = std::move(list);
+  }
+  if (!estimator.seeds.empty() && estimator.seeds.front().engine_selection) {
+    out["engine_events_by_seed"] = std::move(events);
+  }
   out["metric_stats"] = std::move(stats);
   return out;
 }

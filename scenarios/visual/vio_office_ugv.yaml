@@ -21,9 +21,11 @@ estimators:
   - {name: vio, type: vio}
   - {name: dr, type: imu_dead_reckoning}
 expect:
-  # Measured over 5 seeds on a 2-core AMD EPYC (median): see the bounds'
-  # comments in docs/visual-odometry.md. The issue's goal is 1.5 % of
-  # end-point drift; the bound below guards what the engine reaches now.
+  # Measured on a 2-core AMD EPYC (Zen 5): end-point drift 1.48, 1.88, 1.37,
+  # 1.22, 2.12 % (median 1.48 %), ATE 0.30, 0.40, 0.24, 0.21, 0.41 m (median
+  # 0.30 m). The goal is 1.5 %: the median meets it with too little margin
+  # to hold on every CPU (the software renderer's last bits follow it), so
+  # the bounds below guard what the engine reaches with room for that.
   - {metric: endpoint_drift_pct, estimator: vio, max: 2.5}
   - {metric: ate_rmse_m, estimator: vio, max: 0.5}
   - {metric: distance_m, estimator: vio, min: 50}

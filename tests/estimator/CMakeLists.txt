@@ -26,3 +26,6 @@ gauntlet_test(estimator_learned_imu_test SOURCES learned_imu_test.cpp
 # The stereo visual odometry engine against a room ray-cast in the test.
 gauntlet_test(estimator_visual_odometry_test SOURCES visual_odometry_test.cpp
               LIBS gauntlet_estimator_visual)
+# Adaptive engine selection: contributions and switches.
+gauntlet_test(estimator_engine_selection_test SOURCES engine_selection_test.cpp
+              LIBS gauntlet_estimator_fusion)

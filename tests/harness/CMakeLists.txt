@@ -6,7 +6,7 @@ gauntlet_test(scenario_loader_test
     ${CMAKE_SOURCE_DIR}/harness/src/scenario_loader.cpp
     ${CMAKE_SOURCE_DIR}/harness/src/scenario_route.cpp
     ${CMAKE_SOURCE_DIR}/sensors/lidar/src/lidar_config.cpp
-  LIBS gauntlet_core gauntlet_sensors_camera yaml-cpp nlohmann_json::nlohmann_json)
+  LIBS gauntlet_core gauntlet_eval gauntlet_sensors_camera yaml-cpp nlohmann_json::nlohmann_json)
 target_include_directories(scenario_loader_test PRIVATE
   ${CMAKE_SOURCE_DIR}/harness/include
   ${CMAKE_SOURCE_DIR}/estimator/include

@@ -58,7 +58,7 @@ estimators:
   - {name: so, type: super_odometry}
   - {name: so_off, type: super_odometry,
      params: {adaptive_feature_selection: false, adaptive_state_direction: false,
-              obscurant_filter: false, adaptive_scale: false}}
+              obscurant_filter: false, adaptive_scale: false, vision: false, engine_selection: false}}
   - {name: lio, type: lio_no_adaptation}
   - {name: dr, type: imu_dead_reckoning}
 )";

@@ -65,6 +65,20 @@ TEST(ScenarioCameraTest, NamesAreUniqueAcrossSensors) {
               HasSubstr("duplicate sensor name cam1"));
 }
 
+TEST(ScenarioCameraTest, VisualEstimatorsNeedAStereoCamera) {
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: mono_640x480}\nestimators:\n  - {name: v, type: vio}\n"),
+              HasSubstr("estimators[0].type = vio: tracks stereo images: the scenario needs a stereo sensors.camera"));
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: stereo_640x480}\nestimators:\n"
+                      "  - {name: v, type: vio, params: {camera: cam1}}\n"),
+              HasSubstr("estimators[0].params.camera = cam1: no such stereo camera; valid: cam0"));
+  // super_odometry's vision names its camera the same way.
+  EXPECT_THAT(ErrorOf("sensors:\n  lidar: {preset: vlp16}\n  camera: {preset: stereo_640x480}\nestimators:\n"
+                      "  - {name: so, type: super_odometry, params: {camera: left}}\n"),
+              HasSubstr("estimators[0].params.camera = left: no such stereo camera; valid: cam0"));
+  const Scenario s = Parse("sensors:\n  camera: {preset: stereo_640x480}\nestimators:\n  - {name: v, type: vio}\n");
+  EXPECT_EQ(s.estimators[0].type, "vio");
+}
+
 TEST(ScenarioCameraTest, ErrorsNameFileLineFieldValueAndRule) {
   EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: fisheye}\n"),
               HasSubstr("s.yaml:8:20: sensors.camera.preset = fisheye: unknown camera preset; valid: mono_640x480, "

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "gauntlet/core/error.h"
+#include "gauntlet/eval/engine_metrics.h"
 #include "gauntlet/harness/catalog.h"
 #include "gauntlet/harness/scenario_loader.h"
 
@@ -362,6 +363,68 @@ TEST(ScenarioLoaderTest, FullScenarioReadsEveryField) {
   EXPECT_EQ(s.expect[3].window.kind, eval::Window::Kind::kTimes);
   EXPECT_EQ(s.expect[3].window.from_s, 5.0);
   EXPECT_EQ(s.expect[3].window.to_s, 55.0);
+}
+
+// Engine events: the `event` form and the engine metrics.
+constexpr const char* kEngines = R"(estimators:
+  - {name: so, type: super_odometry}
+  - {name: dr, type: imu_dead_reckoning}
+degradations:
+  - {type: darkness, name: lights_out, from_s: 10, to_s: 18}
+expect:
+)";
+
+Catalog EngineCatalog() {
+  Catalog c = TestCatalog();
+  for (const std::string& m : eval::EngineMetricNames()) c.metrics.push_back(m);
+  return c;
+}
+
+std::string EngineErrorOf(const std::string& expect) {
+  try {
+    ParseScenario(std::string(kMinimal) + kEngines + expect, "s.yaml", EngineCatalog());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ScenarioLoaderTest, EngineEventsBecomeDelayBoundsOverTheirDegradation) {
+  const Scenario s = ParseScenario(std::string(kMinimal) + kEngines +
+                                       "  - {event: engine_off, engine: vision, estimator: so, within_s: 4, after: lights_out}\n"
+                                       "  - {event: engine_on, engine: vision, estimator: so, within_s: 3, after: lights_out}\n"
+                                       "  - {metric: engine_switches, engine: lidar, estimator: so, max: 2, window: {from_s: 8, to_s: 20}}\n",
+                                   "s.yaml", EngineCatalog());
+  ASSERT_EQ(s.expect.size(), 3u);
+  EXPECT_EQ(s.expect[0].metric, "engine_off_delay_s");
+  EXPECT_EQ(s.expect[0].engine, "vision");
+  EXPECT_EQ(s.expect[0].estimator, "so");
+  EXPECT_EQ(s.expect[0].max, 4.0);
+  EXPECT_EQ(s.expect[0].window.kind, eval::Window::Kind::kDuring);
+  EXPECT_EQ(s.expect[0].window.name, "lights_out");
+  EXPECT_EQ(s.expect[1].metric, "engine_on_delay_s");
+  EXPECT_EQ(s.expect[1].max, 3.0);
+  EXPECT_EQ(s.expect[2].metric, "engine_switches");
+  EXPECT_EQ(s.expect[2].engine, "lidar");
+  EXPECT_EQ(s.expect[2].window.kind, eval::Window::Kind::kTimes);
+}
+
+TEST(ScenarioLoaderTest, EngineAssertionsNameAnEngineOfAnEstimatorThatSelectsThem) {
+  EXPECT_EQ(EngineErrorOf("  - {event: engine_of, engine: vision, estimator: so, within_s: 4, after: lights_out}\n"),
+            "s.yaml:13:13: expect[0].event = engine_of: unknown event; valid: engine_off, engine_on");
+  EXPECT_EQ(EngineErrorOf("  - {event: engine_off, engine: sonar, estimator: so, within_s: 4, after: lights_out}\n"),
+            "s.yaml:13:33: expect[0].engine = sonar: unknown engine; valid: lidar, vision");
+  EXPECT_EQ(EngineErrorOf("  - {event: engine_off, engine: vision, estimator: so, within_s: 4, after: fog}\n"),
+            "s.yaml:13:76: expect[0].after = fog: unknown event; valid: lights_out");
+  EXPECT_EQ(EngineErrorOf("  - {event: engine_off, engine: vision, estimator: dr, within_s: 4, after: lights_out}\n"),
+            "s.yaml:13:52: expect[0].estimator = dr: estimator dr is of type imu_dead_reckoning: only "
+            "super_odometry selects engines");
+  EXPECT_THAT(EngineErrorOf("  - {metric: engine_switches, estimator: so, max: 2}\n"),
+              HasSubstr("expect[0].engine"));
+  EXPECT_THAT(EngineErrorOf("  - {metric: ate_rmse_m, engine: vision, estimator: so, max: 2}\n"),
+              HasSubstr("expect[0].engine = vision: only valid with an engine metric"));
+  EXPECT_THAT(EngineErrorOf("  - {event: engine_off, engine: vision, estimator: so, within_s: 4, after: lights_out, max: 3}\n"),
+              HasSubstr("max"));
 }
 
 TEST(ScenarioLoaderTest, EmptyPresetStartsTheNoiseAtZero) {

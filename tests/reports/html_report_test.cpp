@@ -81,6 +81,14 @@ TEST(HtmlReportTest, PlotsTheDirectionConfidenceOfEstimatorsThatReportIt) {
   EXPECT_THAT(html, Not(HasSubstr("Direction confidence of dr")));
 }
 
+TEST(HtmlReportTest, ListsTheEngineSwitchesOfTheFirstSeed) {
+  const std::string html = HtmlReportText(SampleReport(8.0));
+  EXPECT_THAT(html, HasSubstr("<h3>Engine switches</h3>"));
+  EXPECT_THAT(html, HasSubstr("<tr><td>so</td><td class=\"num\">2.50</td><td>vision</td><td>off</td>"
+                              "<td>contribution at most 0.040 &lt; 0.10 for 3.0 s</td></tr>"));
+  EXPECT_THAT(html, HasSubstr("<td class=\"num\">6.00</td><td>vision</td><td>on</td>"));
+}
+
 TEST(HtmlReportTest, LongTrajectoriesAreThinned) {
   // Seed 7 runs 60 s at 200 Hz: 12001 poses per line.
   RunReport report = SampleReport(1.0);

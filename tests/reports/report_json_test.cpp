@@ -77,6 +77,21 @@ TEST(ReportJsonTest, CountsTheStatusOfEveryEstimate) {
   EXPECT_EQ(counts["diverged"].get<std::size_t>(), 0u);
 }
 
+TEST(ReportJsonTest, ListsTheEngineSwitchesOfEverySeed) {
+  const RunReport report = SampleReport();
+  const nlohmann::json j = ToJson(report);
+  const auto& events = j["estimators"]["so"]["engine_events_by_seed"];
+  const std::string first = std::to_string(report.seeds[0]);
+  ASSERT_EQ(events[first].size(), 2u);
+  EXPECT_DOUBLE_EQ(events[first][0]["t_s"].get<double>(), 2.5);
+  EXPECT_EQ(events[first][0]["engine"], "vision");
+  EXPECT_EQ(events[first][0]["switch"], "off");
+  EXPECT_EQ(events[first][1]["switch"], "on");
+  EXPECT_EQ(events[first][1]["reason"], "contribution at least 0.300 >= 0.10 for 1.0 s");
+  EXPECT_TRUE(events[std::to_string(report.seeds[1])].empty());
+  EXPECT_FALSE(j["estimators"]["dr"].contains("engine_events_by_seed"));  // no engine selection
+}
+
 TEST(ReportJsonTest, NaNBecomesNull) {
   RunReport report = SampleReport(2.0);
   report.assertions[0].value = kNaN;

@@ -104,11 +104,14 @@ inline RunReport SampleReport(double seconds = 10.0) {
     so.seeds.push_back(
         {report.seeds[i],
          {{"ate_rmse_m", so_ate[i]}, {"endpoint_drift_pct", 0.5}, {"nees", so_nees[i]}},
-         DriftingEstimate(report.truth[i], 0.01), SampleDiagnostics(seconds), {}});
+         DriftingEstimate(report.truth[i], 0.01), SampleDiagnostics(seconds), {}, true,
+         i == 0 ? std::vector<EngineEvent>{{FromSeconds(2.5), "vision", false, "contribution at most 0.040 < 0.10 for 3.0 s"},
+                                           {FromSeconds(6.0), "vision", true, "contribution at least 0.300 >= 0.10 for 1.0 s"}}
+                : std::vector<EngineEvent>{}});
     dr.seeds.push_back(
         {report.seeds[i],
          {{"ate_rmse_m", 2.0 + static_cast<double>(i)}, {"endpoint_drift_pct", 10.0}},
-         DriftingEstimate(report.truth[i], 0.2), {}, {}});
+         DriftingEstimate(report.truth[i], 0.2), {}, {}, false, {}});
   }
   report.estimators = {so, dr};
   report.assertions = {

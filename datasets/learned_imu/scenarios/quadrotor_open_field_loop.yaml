@@ -13,5 +13,7 @@ route: loop
 sensors:
   imu: {preset: adis16448, rate_hz: 200}
   lidar: {preset: vlp16, rate_hz: 10}
+# The LiDAR-inertial odometry the shipped models were trained with: no
+# vision, no engine selection.
 estimators:
-  - {name: so, type: super_odometry}
+  - {name: so, type: super_odometry, params: {vision: false, engine_selection: false}}

@@ -13,5 +13,7 @@ route: {type: stop_and_go, start: [2, 0, 0], length_m: 300, speed_mps: 1.3, stop
 sensors:
   imu: {preset: adis16448, rate_hz: 200}
   lidar: {preset: vlp16, rate_hz: 10}
+# The LiDAR-inertial odometry the shipped models were trained with: no
+# vision, no engine selection.
 estimators:
-  - {name: so, type: super_odometry}
+  - {name: so, type: super_odometry, params: {vision: false, engine_selection: false}}

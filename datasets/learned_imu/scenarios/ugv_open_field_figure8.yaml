@@ -13,5 +13,7 @@ route: {type: figure8, center: [0, 0, 0], radius_m: 12, speed_mps: 2.5, laps: 3}
 sensors:
   imu: {preset: d435i, rate_hz: 200}
   lidar: {preset: vlp16, rate_hz: 10}
+# The LiDAR-inertial odometry the shipped models were trained with: no
+# vision, no engine selection.
 estimators:
-  - {name: so, type: super_odometry}
+  - {name: so, type: super_odometry, params: {vision: false, engine_selection: false}}

@@ -71,6 +71,15 @@ struct StateEstimate {
   EstimatorStatus status = EstimatorStatus::kNotInitialized;
 };
 
+// An estimator switching one of its engines on or off (adaptive engine
+// selection), with why.
+struct EngineEvent {
+  Timestamp t = 0;        // ns
+  std::string engine;     // e.g. "lidar", "vision"
+  bool on = false;        // switched on (true) or off
+  std::string reason;
+};
+
 // The true body state at time t. Only eval/ and reports/ receive it; it never
 // reaches an estimator.
 struct GroundTruthState {

@@ -103,6 +103,9 @@ class Estimator {
   // Wall-clock time of each update's stages, s, one row per update (not
   // deterministic, kept apart from UpdateDiagnostics), or nullptr.
   virtual const DiagnosticsTable* UpdateTiming() const { return nullptr; }
+  // Every engine switch so far (adaptive engine selection), or nullptr for
+  // an estimator without engine selection.
+  virtual const std::vector<EngineEvent>* EngineEvents() const { return nullptr; }
 
  protected:
   Estimator() = default;

@@ -1,8 +1,9 @@
-// The LiDAR-inertial odometry: the first two levels of Super Odometry's
-// hierarchy (DESIGN §4). One class serves two estimator types:
-// `super_odometry`, with its adaptations switched on, and
+// The LiDAR-inertial odometry with the visual engine: the first three levels
+// of Super Odometry's hierarchy (DESIGN §4). One class serves three
+// estimator types: `super_odometry`, with its adaptations switched on;
 // `lio_no_adaptation`, the same code with every adaptation off, so the
-// baseline is never a weakened copy.
+// baseline is never a weakened copy; and `fixed_weight_fusion`, the same
+// engines as super_odometry with fixed weights.
 //
 // Per IMU sample the state [R_WI, v, p, b_g, b_a] is propagated by Forster
 // preintegration from the last update and published with its covariance.
@@ -31,10 +32,28 @@
 //      LOAM keeps them): a line fitted to a mixed neighbourhood is mostly a
 //      ring's arc across a surface.
 //
+// Per stereo pair, with vision (visual_tracker.h): the visual engine's pose
+// measurement is fused with the inertial prediction and conditions the
+// state, so the next scan's prior carries it. The joint objective of the
+// paper, Σ‖e_lidar‖² + Σ‖e_io‖² + Σ‖e_vo‖², is solved sequentially: the
+// scan's solve sees the inertial and visual information as one prior, which
+// on the axes the adaptive state direction flags weak is scaled by 1 − γ
+// while the LiDAR's is scaled by γ. Vision's weight is its own covariance.
+//
+// Adaptive engine selection (engine_selection.h): per scan period each
+// engine's weight per axis is its share of the exteroceptive information on
+// that axis (the LiDAR's at the scan against vision's over the frames since
+// the previous one); its contribution, the weight on the axis it helps most,
+// feeds its switch. An engine switched off keeps running but its
+// measurements are not applied, until its would-be contribution recovers.
+// With both off the IMU carries the estimate. Without a camera the LiDAR's
+// weight is 1 wherever it registers.
+//
 // Frames: W world, B body, I IMU, S LiDAR (core/frames.h); poses X_WB.
 #pragma once
 
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,12 +61,14 @@
 #include <Eigen/Core>
 
 #include "gauntlet/estimator/deskew.h"
+#include "gauntlet/estimator/engine_selection.h"
 #include "gauntlet/estimator/estimator.h"
 #include "gauntlet/estimator/imu_preintegration.h"
 #include "gauntlet/estimator/inertial_filter.h"
 #include "gauntlet/estimator/lidar_observability.h"
 #include "gauntlet/estimator/lidar_preprocess.h"
 #include "gauntlet/estimator/scan_registration.h"
+#include "gauntlet/estimator/visual_tracker.h"
 #include "gauntlet/estimator/voxel_map.h"
 
 namespace gauntlet::estimator {
@@ -89,16 +110,32 @@ struct LioParams {
   // Seconds of IMU data at the start used to initialise the gyro and
   // accelerometer biases when the robot starts at rest; 0 disables it.
   double static_init_s = 0.5;
+
+  // Vision (Super Odometry's visual engine, visual_tracker.h): fused when
+  // on and the scenario has a stereo camera (the named one, or the first).
+  bool vision = false;
+  VisualTrackerParams visual;
+  // Adaptive engine selection (engine_selection.h) of the LiDAR and the
+  // visual engine; off, both stay on whatever they contribute.
+  bool engine_selection = false;
+  EngineSelectionParams selection;
 };
 
-// The parameters an estimator type accepts; `adaptive` adds the four
-// adaptation switches (super_odometry), without them every adaptation is off
-// (lio_no_adaptation).
-std::vector<ParamSpec> LioParamSpecs(bool adaptive);
+// The three estimator types built on this class.
+enum class LioVariant {
+  kSuperOdometry,      // every adaptation, vision and engine selection (each a switch)
+  kNoAdaptation,       // LiDAR and IMU, every adaptation off
+  kFixedWeightFusion,  // the same engines as super_odometry, fixed weights: no direction split, no selection
+};
+
+// The parameters a variant accepts: super_odometry has the four adaptation
+// switches and those of vision and engine selection; lio_no_adaptation
+// none (every adaptation off); fixed_weight_fusion the visual parameters.
+std::vector<ParamSpec> LioParamSpecs(LioVariant variant);
 
 // The parameters from a validated map (ParamSpecs' defaults filled in).
 // Throws InputError naming the parameter when a combination is invalid.
-LioParams LioParamsFrom(const ParamMap& params, bool adaptive);
+LioParams LioParamsFrom(const ParamMap& params, LioVariant variant);
 
 class LidarInertialOdometry final : public Estimator {
  public:
@@ -109,13 +146,20 @@ class LidarInertialOdometry final : public Estimator {
   std::string_view name() const override { return name_; }
   void AddImu(const ImuSample& sample) override;
   void AddLidar(const LidarScan& scan) override;
+  void AddImage(const CameraFrame& frame) override;
   StateEstimate Estimate() const override;
   const DiagnosticsTable* UpdateDiagnostics() const override { return &diagnostics_; }
   const DiagnosticsTable* UpdateTiming() const override { return &timing_; }
+  const std::vector<EngineEvent>* EngineEvents() const override {
+    return params_.engine_selection ? &events_ : nullptr;
+  }
 
  private:
   // Starts the sweep poses again at the filter's restart.
   void RestartSweep();
+  // Moves the sweep poses by a correction of the filter's pose (world
+  // frame, left), after an update that did not come from a scan.
+  void ShiftSweep(const Pose& correction);
   // Correspondences of the downsampled scan at a body pose hypothesis;
   // `planes` (optional) receives the point-to-plane ones for the
   // observability analysis.
@@ -132,6 +176,17 @@ class LidarInertialOdometry final : public Estimator {
   // deskew), and the filter's restart count they follow.
   std::deque<StampedPose> sweep_poses_;
   int sweep_resets_ = -1;
+
+  // Vision and the engine switches; per-scan sums of the frames since the
+  // previous scan for the diagnostics.
+  std::unique_ptr<VisualTracker> tracker_;
+  EngineSwitch lidar_switch_;
+  EngineSwitch vision_switch_;
+  std::vector<EngineEvent> events_;
+  Vector6d vision_information_ = Vector6d::Zero();  // diagonal, summed over the frames
+  int vision_frames_ = 0;
+  int vision_applied_ = 0;
+  int vision_inliers_ = 0;
 
   // The maps' frame O: the start position, z up, x along the start heading.
   Pose X_WO_ = Pose::Identity();

@@ -52,6 +52,10 @@ struct EstimatorSeedResult {
   // without exteroceptive updates).
   DiagnosticsTable diagnostics;
   DiagnosticsTable timing;
+  // Every engine switch of an estimator with adaptive engine selection
+  // (engine_selection true).
+  bool engine_selection = false;
+  std::vector<EngineEvent> engine_events;
 };
 
 // One estimator of a scenario over every seed it was run with.
