@@ -29,3 +29,6 @@ gauntlet_test(estimator_visual_odometry_test SOURCES visual_odometry_test.cpp
 # Adaptive engine selection: contributions and switches.
 gauntlet_test(estimator_engine_selection_test SOURCES engine_selection_test.cpp
               LIBS gauntlet_estimator_fusion)
+# The inertial core shared by the exteroceptive estimators.
+gauntlet_test(estimator_inertial_filter_test SOURCES inertial_filter_test.cpp
+              LIBS gauntlet_estimator)

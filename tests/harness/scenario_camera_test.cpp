@@ -75,6 +75,12 @@ TEST(ScenarioCameraTest, VisualEstimatorsNeedAStereoCamera) {
   EXPECT_THAT(ErrorOf("sensors:\n  lidar: {preset: vlp16}\n  camera: {preset: stereo_640x480}\nestimators:\n"
                       "  - {name: so, type: super_odometry, params: {camera: left}}\n"),
               HasSubstr("estimators[0].params.camera = left: no such stereo camera; valid: cam0"));
+  // fixed_weight_fusion runs the same engines as super_odometry: both sensors.
+  EXPECT_THAT(ErrorOf("sensors:\n  lidar: {preset: vlp16}\nestimators:\n  - {name: f, type: fixed_weight_fusion}\n"),
+              HasSubstr("estimators[0].type = fixed_weight_fusion: tracks stereo images"));
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: stereo_640x480}\nestimators:\n"
+                      "  - {name: f, type: fixed_weight_fusion}\n"),
+              HasSubstr("registers LiDAR scans"));
   const Scenario s = Parse("sensors:\n  camera: {preset: stereo_640x480}\nestimators:\n  - {name: v, type: vio}\n");
   EXPECT_EQ(s.estimators[0].type, "vio");
 }

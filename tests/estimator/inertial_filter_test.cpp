@@ -1,0 +1,68 @@
+// Tests for estimator/src/inertial_filter.cpp: the information-weighted
+// fusion of two pose estimates against its closed form, and the update that
+// conditions the state on a pose.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "gauntlet/core/frames.h"
+#include "gauntlet/estimator/inertial_filter.h"
+#include "gauntlet/estimator/scan_registration.h"
+
+namespace gauntlet::estimator {
+namespace {
+
+TEST(FusePoses, IsTheInformationWeightedMeanPerAxis) {
+  // Two estimates 0.3 m apart along x and 0.02 rad apart in yaw, with
+  // diagonal informations: per axis the mean is (Λa a + Λb b) / (Λa + Λb)
+  // and the variance 1 / (Λa + Λb) (the rotation is small: first order).
+  const Pose a = Pose::Identity();
+  const Pose b = MakePose(ExpSO3(Eigen::Vector3d(0, 0, 0.02)), Eigen::Vector3d(0.3, 0, 0));
+  Vector6d la, lb;
+  la << 100, 100, 100, 1e4, 1e4, 1e4;
+  lb << 300, 1, 1, 1e4, 1e4, 3e4;
+  const FusedPose f = FusePoses(a, la.asDiagonal(), b, lb.asDiagonal());
+  const Vector6d d = PoseMinus(f.X_WB, a);
+  EXPECT_NEAR(d(0), 0.3 * 300.0 / 400.0, 1e-3);  // 0.225 m
+  EXPECT_NEAR(d(1), 0.0, 1e-9);
+  EXPECT_NEAR(d(5), 0.02 * 3e4 / 4e4, 1e-5);     // 0.015 rad
+  EXPECT_NEAR(f.covariance(0, 0), 1.0 / 400.0, 1e-12);
+  EXPECT_NEAR(f.covariance(1, 1), 1.0 / 101.0, 1e-12);
+  EXPECT_NEAR(f.covariance(5, 5), 1.0 / 4e4, 1e-15);
+}
+
+TEST(InertialFilter, ConditioningOnAPoseMovesThePoseAndTakesItsCovariance) {
+  EstimatorContext c;
+  c.gyro_noise_density = 1e-4;
+  c.accel_noise_density = 1e-3;
+  c.gyro_random_walk = 1e-5;
+  c.accel_random_walk = 1e-4;
+  c.initial_position_sigma_m = 0.1;
+  c.v_WB0_W = Eigen::Vector3d(1, 0, 0);  // moving: no static window
+  InertialFilter filter(c, 0.5);
+  ImuSample s;
+  s.a_I = -GravityW();  // level, unaccelerated
+  for (int k = 0; k <= 20; ++k) {
+    s.t = k * 5'000'000;
+    ASSERT_TRUE(filter.AddImu(s));
+  }
+  EXPECT_FALSE(filter.AddImu(s));  // not after the previous sample
+  ASSERT_TRUE(filter.initialised());
+  // 0.1 s at 1 m/s along x.
+  EXPECT_NEAR(filter.PredictedPose().translation().x(), 0.1, 1e-9);
+  const InertialPosePrior prior = filter.PosePrior();
+  EXPECT_NEAR(prior.covariance(0, 0), prior.covariance(1, 1), 1e-9);
+  const Pose target = MakePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.12, 0.01, 0.0));
+  const Matrix6d cov = Matrix6d::Identity() * 1e-6;
+  const int resets = filter.resets();
+  filter.ConditionOnPose(target, cov);
+  EXPECT_EQ(filter.resets(), resets + 1);
+  EXPECT_NEAR((filter.PredictedPose().translation() - target.translation()).norm(), 0.0, 1e-12);
+  const StateEstimate e = filter.Estimate();
+  ASSERT_TRUE(e.covariance.has_value());
+  EXPECT_NEAR((*e.covariance)(0, 0), 1e-6, 1e-9);
+  EXPECT_EQ(e.status, EstimatorStatus::kOk);
+}
+
+}  // namespace
+}  // namespace gauntlet::estimator
