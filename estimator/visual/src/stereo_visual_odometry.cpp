@@ -162,18 +162,21 @@ struct StereoVisualOdometry::Impl {
     return static_cast<std::size_t>(gy * params.grid_cols + gx);
   }
 
-  // 1. Exposure compensation to a fixed mean, then CLAHE.
-  double Photometric(const cv::Mat& raw, cv::Mat& out, double mean) const {
-    const double gain = params.exposure_compensation
-                            ? std::clamp(kTargetMean / std::max(mean, 1e-3), 1.0 / kMaxGain, kMaxGain)
-                            : 1.0;
+  // 1. The exposure compensation's gain: the left image's mean to a fixed
+  // grey level (both cameras share the exposure, so the right takes it too).
+  double ExposureGain(double mean) const {
+    return params.exposure_compensation
+               ? std::clamp(kTargetMean / std::max(mean, 1e-3), 1.0 / kMaxGain, kMaxGain)
+               : 1.0;
+  }
+  // The gain, then CLAHE.
+  void Photometric(const cv::Mat& raw, cv::Mat& out, double gain) const {
     if (gain != 1.0) {
       raw.convertTo(out, CV_8U, gain);
     } else {
       raw.copyTo(out);
     }
     if (params.clahe) clahe->apply(out, out);
-    return gain;
   }
 
   std::vector<cv::Point2f> Undistort(const std::vector<cv::Point2f>& pts) const {
@@ -307,13 +310,9 @@ VisualOdometryResult StereoVisualOdometry::Process(Timestamp /*t*/, const std::u
   const cv::Mat raw_right(s.rig.height, s.rig.width, CV_8UC1, const_cast<std::uint8_t*>(right));
   result.mean_intensity = cv::mean(raw_left)[0];
   // One gain for both cameras (they share the exposure): the left's.
-  result.exposure_gain = s.Photometric(raw_left, s.left_processed, result.mean_intensity);
-  if (p.exposure_compensation) {
-    raw_right.convertTo(s.right_processed, CV_8U, result.exposure_gain);
-  } else {
-    raw_right.copyTo(s.right_processed);
-  }
-  if (p.clahe) s.clahe->apply(s.right_processed, s.right_processed);
+  result.exposure_gain = s.ExposureGain(result.mean_intensity);
+  s.Photometric(raw_left, s.left_processed, result.exposure_gain);
+  s.Photometric(raw_right, s.right_processed, result.exposure_gain);
   std::vector<cv::Mat> pyramid;
   cv::buildOpticalFlowPyramid(s.left_processed, pyramid, s.window, p.klt_levels);
   const auto t1 = Clock::now();
