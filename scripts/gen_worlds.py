@@ -347,17 +347,31 @@ def calibration_box():
 # long_corridor
 
 
-def long_corridor():
+def long_corridor(textured=False):
+    """The corridor; `textured` gives its middle textured walls and floor on
+    the same geometry: degenerate along x for the LiDAR, not for a camera."""
     length = 320.0
     half_w = 1.2
-    w = World("long_corridor",
-              "A 320 m straight corridor, 2.4 m wide and 3 m high, with smooth featureless walls between a furnished start area and a closed end.",
-              ["Axis along +x from x = 0 (start wall) to x = 320 (end wall); inner faces",
-               "at y = +-1.2, floor top z = 0, ceiling bottom z = 3.",
-               "Visually trackable: start area (x 0..12) and end area (x 308..320):",
-               "textured walls, floor and posters, a few pieces of furniture.",
-               "Textureless: the corridor x 12..308 (plain walls, floor and ceiling,",
-               "nothing on the walls): degenerate along x for LiDAR and camera."])
+    if textured:
+        w = World("long_corridor_textured",
+                  "The 320 m long_corridor with the same geometry, its middle walls and floor textured: featureless along x for a LiDAR, trackable for a camera.",
+                  ["Axis along +x from x = 0 (start wall) to x = 320 (end wall); inner faces",
+                   "at y = +-1.2, floor top z = 0, ceiling bottom z = 3.",
+                   "Geometry identical to long_corridor: smooth walls between a furnished",
+                   "start area (x 0..12) and end area (x 308..320), degenerate along x for",
+                   "LiDAR in the corridor x 12..308.",
+                   "Visually trackable everywhere: the corridor's walls are stained plaster",
+                   "and its floor speckled concrete (random marks repeating every 4 m on the",
+                   "walls, 6 m on the floor); only the ceiling is plain."])
+    else:
+        w = World("long_corridor",
+                  "A 320 m straight corridor, 2.4 m wide and 3 m high, with smooth featureless walls between a furnished start area and a closed end.",
+                  ["Axis along +x from x = 0 (start wall) to x = 320 (end wall); inner faces",
+                   "at y = +-1.2, floor top z = 0, ceiling bottom z = 3.",
+                   "Visually trackable: start area (x 0..12) and end area (x 308..320):",
+                   "textured walls, floor and posters, a few pieces of furniture.",
+                   "Textureless: the corridor x 12..308 (plain walls, floor and ceiling,",
+                   "nothing on the walls): degenerate along x for LiDAR and camera."])
     t_wall = w.texture("brick", "checker", (0.62, 0.36, 0.28), (0.5, 0.28, 0.22),
                        mark="random", markrgb=(0.9, 0.85, 0.8), random=0.08)
     t_tile = w.texture("tile", "checker", (0.75, 0.75, 0.72), (0.45, 0.45, 0.45),
@@ -367,8 +381,16 @@ def long_corridor():
     w.material("brick", (1, 1, 1, 1), FRICTION_WALL, t_wall, tile_m=1.0)
     w.material("tile", (1, 1, 1, 1), FRICTION_FLOOR, t_tile, tile_m=1.2)
     w.material("poster", (1, 1, 1, 1), FRICTION_WALL, t_poster, tile_m=0.8)
-    w.material("drywall", (0.86, 0.86, 0.84, 1), FRICTION_WALL)
-    w.material("concrete", (0.6, 0.6, 0.58, 1), FRICTION_FLOOR)
+    if textured:
+        t_plaster = w.texture("plaster", "flat", (0.7, 0.68, 0.62), mark="random",
+                              markrgb=(0.3, 0.28, 0.25), random=0.12, size=256)
+        t_concrete = w.texture("concrete", "flat", (0.58, 0.58, 0.55), mark="random",
+                               markrgb=(0.25, 0.25, 0.24), random=0.12, size=256)
+        w.material("drywall", (1, 1, 1, 1), FRICTION_WALL, t_plaster, tile_m=4.0)
+        w.material("concrete", (1, 1, 1, 1), FRICTION_FLOOR, t_concrete, tile_m=6.0)
+    else:
+        w.material("drywall", (0.86, 0.86, 0.84, 1), FRICTION_WALL)
+        w.material("concrete", (0.6, 0.6, 0.58, 1), FRICTION_FLOOR)
     w.material("ceiling", (0.92, 0.92, 0.92, 1), FRICTION_WALL)
     w.material("metal", (0.55, 0.57, 0.6, 1), FRICTION_FURNITURE, specular=0.5, shininess=0.5)
     w.material("red_metal", (0.75, 0.08, 0.06, 1), FRICTION_FURNITURE, specular=0.5, shininess=0.5)
@@ -415,6 +437,7 @@ def long_corridor():
     w.zone("start_area", (0, -half_w, 0), (12, half_w, 3),
            "furnished, textured first 12 m")
     w.zone("corridor", (12, -half_w, 0), (308, half_w, 3),
+           "the middle: smooth textured walls, degenerate along x for LiDAR only" if textured else
            "the featureless middle: plain walls, degenerate along x")
     w.zone("end_area", (308, -half_w, 0), (length, half_w, 3),
            "textured last 12 m before the end wall")
@@ -1239,7 +1262,12 @@ def multi_floor():
     return w
 
 
-WORLDS = [calibration_box, office, long_corridor, tunnel, open_field, multi_floor, outdoor_trail]
+def long_corridor_textured():
+    return long_corridor(textured=True)
+
+
+WORLDS = [calibration_box, office, long_corridor, long_corridor_textured, tunnel, open_field, multi_floor,
+          outdoor_trail]
 
 
 def main():

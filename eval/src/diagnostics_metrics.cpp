@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <string_view>
 
@@ -10,6 +11,8 @@ namespace {
 
 constexpr std::array<std::string_view, 6> kAxes = {"x", "y", "z", "roll", "pitch", "yaw"};
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Engines with per-axis weight columns (<engine>_weight_<axis>).
+constexpr std::array<std::string_view, 2> kEngines = {"lidar", "vision"};
 // A reference row pairs with an update within this of it, ns.
 constexpr Timestamp kMatchNs = 1'000'000;
 
@@ -29,6 +32,9 @@ std::vector<std::string> DiagnosticsMetricNames() {
   names.push_back("obscurant_fraction");
   names.push_back("flag_precision");
   names.push_back("flag_recall");
+  for (std::string_view engine : kEngines) {
+    for (std::string_view a : kAxes) names.push_back(std::string(engine) + "_weight_" + std::string(a));
+  }
   return names;
 }
 
@@ -43,6 +49,14 @@ std::map<std::string, std::string> DiagnosticsMetricDefinitions() {
     out["flag_latency_" + axis + "_s"] =
         "time from the window's start to the first LiDAR update flagging the " + axis +
         " axis weak, s (NaN when none does)";
+  }
+  for (std::string_view e : kEngines) {
+    for (std::string_view a : kAxes) {
+      out[std::string(e) + "_weight_" + std::string(a)] =
+          "mean share of the exteroceptive information on the " + std::string(a) + " axis that " +
+          std::string(e == "lidar" ? "the LiDAR" : "vision") +
+          " brings (adaptive engine selection), over the updates that report it, [0, 1]";
+    }
   }
   out["weak_fraction"] = "fraction of registered LiDAR updates that flag any axis weak";
   out["obscurant_fraction"] =
@@ -61,6 +75,23 @@ std::map<std::string, double> DiagnosticsMetrics(const DiagnosticsTable& table,
                                                  const DiagnosticsTable* reference) {
   std::map<std::string, double> out;
   for (const std::string& name : DiagnosticsMetricNames()) out[name] = kNaN;
+  // The engines' weights: the mean of each column over the updates in the
+  // window that carry a value (NaN: the estimator has no such engine).
+  for (std::string_view e : kEngines) {
+    for (std::string_view a : kAxes) {
+      const std::string name = std::string(e) + "_weight_" + std::string(a);
+      const int column = table.Column(name);
+      if (column < 0) continue;
+      double sum = 0.0, count = 0.0;
+      for (std::size_t r = 0; r < table.rows.size(); ++r) {
+        const double v = table.rows[r][static_cast<std::size_t>(column)];
+        if (!Inside(table.t[r], window) || std::isnan(v)) continue;
+        sum += v;
+        count += 1.0;
+      }
+      if (count > 0.0) out[name] = sum / count;
+    }
+  }
   const int gamma = table.Column("gamma_x");
   const int weak = table.Column("weak_x");
   const int registration = table.Column("registration");

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "gauntlet/reports/seed_stats.h"
@@ -112,6 +113,20 @@ std::vector<Point2> Thin(const std::vector<Point2>& points, std::size_t max_poin
   std::vector<Point2> out;
   for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
   if ((points.size() - 1) % stride != 0) out.push_back(points.back());
+  return out;
+}
+
+// Thins runs between breaks (NaN points) alike, keeping every break and
+// each run's ends.
+std::vector<Point2> ThinKeepingBreaks(const std::vector<Point2>& points, std::size_t max_points) {
+  if (points.size() <= max_points) return points;
+  const std::size_t stride = (points.size() + max_points - 1) / max_points;
+  std::vector<Point2> out;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const bool end_of_run = i + 1 == points.size() || !IsFinite(points[i + 1]) || !IsFinite(points[i]) ||
+                            i == 0 || !IsFinite(points[i - 1]);
+    if (end_of_run || i % stride == 0) out.push_back(points[i]);
+  }
   return out;
 }
 
@@ -284,28 +299,15 @@ const Trajectory* PrimaryEstimate(const EstimatorResult& estimator) {
              : &estimator.seeds.front().estimate;
 }
 
-// Top-down (x-y) plot of every estimator's primary-seed trajectory against
-// ground truth, with one metre the same length on both axes.
-std::string TrajectoryPlot(const RunReport& report) {
-  std::vector<Line> lines;
-  std::vector<LegendEntry> legend;
-  const GroundTruthTrajectory* truth = PrimaryTruth(report);
+// A top-down (x-y) plot of the lines, one metre the same length on both
+// axes. `lines[0]` is ground truth when `with_truth` (drawn first, under
+// the rest, with a start marker); the view holds the truth and the lines
+// within one truth extent of it.
+std::string TopDownPlot(const std::vector<Line>& lines, const std::vector<LegendEntry>& legend, bool with_truth,
+                        const std::string& title, const std::string& clip) {
   Bounds truth_bounds;
-  if (truth != nullptr) {
-    Line line{"ground truth", kTruthColour, "", 2.5, Thin(TopDown(*truth), kMaxPlotPoints)};
-    for (const Point2& p : line.points) truth_bounds.Add(p);
-    legend.push_back({line.label, line.colour, line.dash, false});
-    lines.push_back(std::move(line));
-  }
-  for (std::size_t i = 0; i < report.estimators.size(); ++i) {
-    const EstimatorResult& estimator = report.estimators[i];
-    const Trajectory* estimate = PrimaryEstimate(estimator);
-    LegendEntry entry{estimator.name, EstimatorColour(i), EstimatorDash(i), false};
-    if (estimate == nullptr) entry.label += " (no estimate)";
-    legend.push_back(entry);
-    if (estimate == nullptr) continue;
-    lines.push_back(
-        {estimator.name, entry.colour, entry.dash, 1.5, Thin(TopDown(*estimate), kMaxPlotPoints)});
+  if (with_truth) {
+    for (const Point2& p : lines.front().points) truth_bounds.Add(p);
   }
   Bounds bounds = truth_bounds;
   // An estimate that runs away must not shrink the truth to a dot: the view
@@ -346,14 +348,11 @@ std::string TrajectoryPlot(const RunReport& report) {
   std::string svg = "<svg class=\"plot\" viewBox=\"0 0 " + Px(kLeft + kWidth + kLegendWidth) + " " +
                     Px(kTop + kHeight + 44) + "\" width=\"" + Px(kLeft + kWidth + kLegendWidth) +
                     "\" height=\"" + Px(kTop + kHeight + 44) + "\" role=\"img\">\n";
-  svg += "<title>Top-down trajectories, seed " +
-         (report.seeds.empty() ? std::string("?") : std::to_string(report.seeds.front())) +
-         "</title>\n";
-  svg += ClipPath("clip-xy", x, y);
+  svg += "<title>" + EscapeXml(title) + "</title>\n";
+  svg += ClipPath(clip, x, y);
   svg += Axes(x, y, step, step, "x [m]", "y [m]");
-  // Ground truth is lines[0], so it is drawn first, under the estimates.
-  for (const Line& line : lines) svg += PathElement(line, x, y, "clip-xy");
-  if (truth != nullptr && IsFinite(lines.front().points.front())) {
+  for (const Line& line : lines) svg += PathElement(line, x, y, clip);
+  if (with_truth && !lines.front().points.empty() && IsFinite(lines.front().points.front())) {
     const Point2 start = lines.front().points.front();
     svg += "<circle cx=\"" + Px(x.Map(start.x)) + "\" cy=\"" + Px(y.Map(start.y)) +
            "\" r=\"4\" fill=\"" + kTruthColour + "\"><title>start</title></circle>\n";
@@ -364,6 +363,116 @@ std::string TrajectoryPlot(const RunReport& report) {
     svg += "<p class=\"note\">Estimates that leave the shown area are cut off at its edge.</p>\n";
   }
   return svg;
+}
+
+std::string PrimarySeed(const RunReport& report) {
+  return report.seeds.empty() ? std::string("?") : std::to_string(report.seeds.front());
+}
+
+// Top-down (x-y) plot of every estimator's primary-seed trajectory against
+// ground truth.
+std::string TrajectoryPlot(const RunReport& report) {
+  std::vector<Line> lines;
+  std::vector<LegendEntry> legend;
+  const GroundTruthTrajectory* truth = PrimaryTruth(report);
+  if (truth != nullptr) {
+    lines.push_back({"ground truth", kTruthColour, "", 2.5, Thin(TopDown(*truth), kMaxPlotPoints)});
+    legend.push_back({lines.back().label, kTruthColour, "", false});
+  }
+  for (std::size_t i = 0; i < report.estimators.size(); ++i) {
+    const EstimatorResult& estimator = report.estimators[i];
+    const Trajectory* estimate = PrimaryEstimate(estimator);
+    LegendEntry entry{estimator.name, EstimatorColour(i), EstimatorDash(i), false};
+    if (estimate == nullptr) entry.label += " (no estimate)";
+    legend.push_back(entry);
+    if (estimate == nullptr) continue;
+    lines.push_back(
+        {estimator.name, entry.colour, entry.dash, 1.5, Thin(TopDown(*estimate), kMaxPlotPoints)});
+  }
+  if (lines.empty()) return "<p class=\"note\">No trajectory was recorded.</p>\n";
+  return TopDownPlot(lines, legend, truth != nullptr, "Top-down trajectories, seed " + PrimarySeed(report),
+                     "clip-xy");
+}
+
+// Which engines carry a LiDAR update's period (the engine selection's
+// per-axis weights): an axis is carried by the switched-on engine with the
+// larger share of its information, by the inertial engine when neither
+// switched-on engine measures it. Periods are classed by their axes.
+enum class Carrier { kLidar, kVision, kLidarAndVision, kInertial, kPartlyInertial };
+constexpr std::array<const char*, 5> kCarrierLabels = {"LiDAR", "vision", "LiDAR + vision",
+                                                       "inertial", "partly inertial"};
+constexpr std::array<const char*, 5> kCarrierColours = {"#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f", "#d62728"};
+
+Carrier CarrierOf(const DiagnosticsTable& d, std::size_t r, int lidar_w, int vision_w, int lidar_on,
+                  int vision_on) {
+  const std::vector<double>& row = d.rows[r];
+  const auto at = [&row](int c, int a = 0) { return c < 0 ? kNaN : row[static_cast<std::size_t>(c + a)]; };
+  const bool l_on = lidar_on < 0 || at(lidar_on) != 0.0;
+  const bool v_on = vision_on >= 0 && at(vision_on) == 1.0;
+  int by_lidar = 0, by_vision = 0;
+  for (int a = 0; a < 6; ++a) {
+    const double l = l_on ? at(lidar_w, a) : 0.0;
+    const double v = v_on && vision_w >= 0 ? at(vision_w, a) : 0.0;
+    if (!(l > 0.0) && !(v > 0.0)) continue;
+    (v > l ? by_vision : by_lidar) += 1;
+  }
+  if (by_lidar + by_vision < 6) return by_lidar + by_vision == 0 ? Carrier::kInertial : Carrier::kPartlyInertial;
+  if (by_vision == 0) return Carrier::kLidar;
+  return by_lidar == 0 ? Carrier::kVision : Carrier::kLidarAndVision;
+}
+
+// The primary seed's estimate of one estimator that weighs LiDAR against
+// vision, top down, each stretch between two LiDAR updates coloured by the
+// engines that carry it (CarrierOf); empty for an estimator without both
+// engines' weights (a LiDAR-only estimate is the LiDAR's throughout).
+std::string CarrierTrajectoryPlot(const RunReport& report, const EstimatorResult& estimator, std::size_t index) {
+  if (estimator.seeds.empty()) return "";
+  const DiagnosticsTable& d = estimator.seeds.front().diagnostics;
+  const int lidar_w = d.Column("lidar_weight_x");
+  const int vision_w = d.Column("vision_weight_x");
+  if (lidar_w < 0 || vision_w < 0 || d.rows.empty()) return "";
+  if (std::none_of(d.rows.begin(), d.rows.end(),
+                   [vision_w](const std::vector<double>& row) { return std::isfinite(row[static_cast<std::size_t>(vision_w)]); })) {
+    return "";
+  }
+  const Trajectory* estimate = PrimaryEstimate(estimator);
+  if (estimate == nullptr) return "";
+  const int lidar_on = d.Column("lidar_on");
+  const int vision_on = d.Column("vision_on");
+  std::vector<Line> lines;
+  std::vector<LegendEntry> legend;
+  const GroundTruthTrajectory* truth = PrimaryTruth(report);
+  if (truth != nullptr) {
+    lines.push_back({"ground truth", "#bbbbbb", "", 4.0, Thin(TopDown(*truth), kMaxPlotPoints)});
+    legend.push_back({"ground truth", "#bbbbbb", "", false});
+  }
+  std::array<Line, kCarrierLabels.size()> by_carrier;
+  for (std::size_t c = 0; c < by_carrier.size(); ++c) by_carrier[c] = {kCarrierLabels[c], kCarrierColours[c], "", 2.0, {}};
+  // Each estimate sample joins the line of the period it falls in (the
+  // update that closes it); a line breaks wherever another carrier takes over.
+  std::size_t r = 0;
+  int previous = -1;
+  for (const StateEstimate& s : *estimate) {
+    if (s.status == EstimatorStatus::kNotInitialized) continue;
+    while (r + 1 < d.rows.size() && d.t[r] < s.t) ++r;
+    const int carrier = static_cast<int>(CarrierOf(d, r, lidar_w, vision_w, lidar_on, vision_on));
+    const Point2 p{s.X_WB.translation().x(), s.X_WB.translation().y()};
+    if (carrier != previous && previous >= 0) {
+      by_carrier[static_cast<std::size_t>(previous)].points.push_back(p);  // no gap between colours
+      by_carrier[static_cast<std::size_t>(previous)].points.push_back({kNaN, kNaN});
+    }
+    by_carrier[static_cast<std::size_t>(carrier)].points.push_back(p);
+    previous = carrier;
+  }
+  for (Line& line : by_carrier) {
+    if (line.points.empty()) continue;
+    legend.push_back({line.label, line.colour, "", false});
+    line.points = ThinKeepingBreaks(line.points, kMaxPlotPoints);
+    lines.push_back(std::move(line));
+  }
+  return TopDownPlot(lines, legend, truth != nullptr,
+                     "Trajectory of " + estimator.name + " by the engines carrying it, seed " + PrimarySeed(report),
+                     "clip-carrier-" + std::to_string(index));
 }
 
 // |p_est - p_true| over time (s) against the true pose nearest in time; a
@@ -558,13 +667,15 @@ std::string ErrorPlot(const RunReport& report) {
   return svg;
 }
 
-// The adaptive state direction of one estimator over time: the six
-// confidences γ from its per-update diagnostics (primary seed), with the
+// Six per-axis series of one estimator's per-update diagnostics (primary
+// seed), the columns <prefix>x … <prefix>yaw, over [0, 1], with the
 // degradations and zone visits shaded. Empty when it reports none.
-std::string ConfidencePlot(const RunReport& report, const EstimatorResult& estimator, std::size_t index) {
+std::string AxisSeriesPlot(const RunReport& report, const EstimatorResult& estimator, const std::string& prefix,
+                           const std::string& title, const std::string& y_title, const std::string& symbol,
+                           const std::string& clip) {
   if (estimator.seeds.empty()) return "";
   const DiagnosticsTable& d = estimator.seeds.front().diagnostics;
-  const int first = d.Column("gamma_x");
+  const int first = d.Column(prefix + "x");
   if (first < 0 || d.rows.empty()) return "";
   const GroundTruthTrajectory* truth = PrimaryTruth(report);
   double t_min = ToSeconds(d.t.front()), t_max = ToSeconds(d.t.back());
@@ -585,7 +696,7 @@ std::string ConfidencePlot(const RunReport& report, const EstimatorResult& estim
       line.points.push_back({ToSeconds(d.t[r]), d.rows[r][static_cast<std::size_t>(first + a)]});
     }
     line.points = Thin(line.points, kMaxPlotPoints);
-    legend.push_back({std::string("γ ") + kAxisLabels[static_cast<std::size_t>(a)], line.colour, line.dash, false});
+    legend.push_back({symbol + " " + kAxisLabels[static_cast<std::size_t>(a)], line.colour, line.dash, false});
     lines.push_back(std::move(line));
   }
   constexpr double kLeft = 64, kWidth = 640, kHeight = 200, kLegendWidth = 230;
@@ -593,14 +704,13 @@ std::string ConfidencePlot(const RunReport& report, const EstimatorResult& estim
   const TimelineBands bands(report, t_min, t_max, x);
   const double top = bands.top();
   const Scale y{0.0, 1.05, top + kHeight, top};
-  const std::string clip = "clip-gamma-" + std::to_string(index);
   std::string svg = "<svg class=\"plot\" viewBox=\"0 0 " + Px(kLeft + kWidth + kLegendWidth) + " " +
                     Px(top + kHeight + 44) + "\" width=\"" + Px(kLeft + kWidth + kLegendWidth) +
                     "\" height=\"" + Px(top + kHeight + 44) + "\" role=\"img\">\n";
-  svg += "<title>Direction confidence of " + EscapeXml(estimator.name) + " over time</title>\n";
+  svg += "<title>" + EscapeXml(title) + "</title>\n";
   svg += ClipPath(clip, x, y);
   svg += bands.Svg(kHeight);
-  svg += Axes(x, y, NiceStep((t_max - t_min) / 10), 0.2, "time [s]", "confidence γ");
+  svg += Axes(x, y, NiceStep((t_max - t_min) / 10), 0.2, "time [s]", y_title);
   for (const Line& line : lines) svg += PathElement(line, x, y, clip);
   bands.AddLegend(legend);
   svg += Legend(legend, kLeft + kWidth + 16, top + 12);
@@ -804,15 +914,43 @@ std::string HtmlReportText(const RunReport& report) {
       "nearest in time, without alignment; shaded: degradations and zone visits.</p>\n";
   html += ErrorPlot(report);
   for (std::size_t i = 0; i < report.estimators.size(); ++i) {
-    const std::string plot = ConfidencePlot(report, report.estimators[i], i);
-    if (plot.empty()) continue;
-    html += "<h2>Direction confidence of " + EscapeXml(report.estimators[i].name) + " (seed " + primary_seed +
-            ")</h2>\n";
+    const EstimatorResult& e = report.estimators[i];
+    const std::string name = EscapeXml(e.name);
+    const std::string n = std::to_string(i);
+    const std::string plot = AxisSeriesPlot(report, e, "gamma_", "Direction confidence of " + e.name + " over time",
+                                            "confidence γ", "γ", "clip-gamma-" + n);
+    if (!plot.empty()) {
+      html += "<h2>Direction confidence of " + name + " (seed " + primary_seed + ")</h2>\n";
+      html +=
+          "<p class=\"note\">The six confidences γ of the adaptive state direction per LiDAR scan "
+          "(translations solid, rotations dashed); an axis below the estimator's threshold is flagged "
+          "weak. Shaded: degradations and zone visits.</p>\n";
+      html += plot;
+    }
+    const std::string carriers = CarrierTrajectoryPlot(report, e, i);
+    if (carriers.empty()) continue;
+    html += "<h2>Engines carrying " + name + " (seed " + primary_seed + ")</h2>\n";
     html +=
-        "<p class=\"note\">The six confidences γ of the adaptive state direction per LiDAR scan "
-        "(translations solid, rotations dashed); an axis below the estimator's threshold is flagged "
-        "weak. Shaded: degradations and zone visits.</p>\n";
-    html += plot;
+        "<p class=\"note\">The estimate top down, each stretch between two LiDAR scans coloured by the "
+        "engines that carry it: an axis is carried by the switched-on engine with the larger share of its "
+        "information, by the inertial engine when no switched-on engine measures it. LiDAR + vision: the "
+        "axes are split between the two; partly inertial: some axes are carried by the inertial engine "
+        "alone.</p>\n";
+    html += carriers;
+    for (const auto& [engine, label] : {std::pair<std::string, std::string>{"lidar", "LiDAR"},
+                                        std::pair<std::string, std::string>{"vision", "vision"}}) {
+      const std::string weights =
+          AxisSeriesPlot(report, e, engine + "_weight_", label + "'s weight in " + e.name + " over time",
+                         label + "'s share", "w", "clip-" + engine + "-" + n);
+      if (weights.empty()) continue;
+      html += "<h3>" + label + "'s weight per axis</h3>\n";
+      html +=
+          "<p class=\"note\">Per LiDAR scan, the share of each axis's exteroceptive information that " +
+          label +
+          " brings over the scan period (the engine selection's contribution, measured whether the engine "
+          "is switched on or not).</p>\n";
+      html += weights;
+    }
   }
   if (!report.frames.empty()) {
     html += "<h2>Camera frames (seed " + primary_seed + ")</h2>\n";

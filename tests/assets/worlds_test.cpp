@@ -37,8 +37,8 @@ namespace fs = std::filesystem;
 
 const fs::path kWorldDir = fs::path(GAUNTLET_SOURCE_ROOT) / "assets" / "worlds";
 
-const std::vector<std::string> kWorlds = {"calibration_box", "office",      "long_corridor", "tunnel",
-                                          "open_field",      "multi_floor", "outdoor_trail"};
+const std::vector<std::string> kWorlds = {"calibration_box", "office",      "long_corridor", "long_corridor_textured",
+                                          "tunnel",          "open_field",  "multi_floor",   "outdoor_trail"};
 const std::set<std::string> kPlatforms = {"ugv", "quadruped", "handheld", "quadrotor", "atv"};
 
 // Route clearance (world rules): a platform 0.6 m wide keeps 0.5 m from any
@@ -425,6 +425,9 @@ const std::map<std::string, Catalogue>& Catalogues() {
         50,
         2.0}},
       {"long_corridor",
+       {{"corridor", "start_area", "end_area"}, {"traverse"}, {{"traverse", 300, 1e9}}, 300, 2.4,
+        2.0}},
+      {"long_corridor_textured",
        {{"corridor", "start_area", "end_area"}, {"traverse"}, {{"traverse", 300, 1e9}}, 300, 2.4,
         2.0}},
       {"tunnel", {{"entrance", "bend", "deep"}, {"through"}, {{"through", 150, 1e9}}, 0, 0, 2.0}},

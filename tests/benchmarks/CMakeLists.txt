@@ -24,7 +24,8 @@
 #   bench_camera          camera frames per second: mono and stereo 640 x 480, still, blurred, in fog; render; image metrics
 #   bench_scan_registration  RegisterScan: 2,000 point-to-plane residuals, 1 or 4 associations, with and without the direction hook
 #   bench_voxel_map       LiDAR front end on a VLP-16-sized sweep: downsampling, voxel-map update, 2000 plane / k-NN queries, deskew
-#   bench_lidar_inertial  super_odometry per scan on 30 s of recorded VLP-16 and OS1-64 scans (median, p99, max)
+#   bench_lidar_inertial  super_odometry per scan on 30 s of recorded VLP-16 and OS1-64 scans, and the fused step
+#                         with a stereo camera (median, p99, max)
 #   bench_visual_odometry  the stereo visual odometry engine per 640 x 480 pair: every frame, and a tracked frame alone
 #   bench_learned_imu     the inertial network on one core: one window with the LSTM state carried; an adaptation step on 32 windows (LoRA and full)
 

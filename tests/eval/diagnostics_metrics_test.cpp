@@ -88,6 +88,33 @@ TEST(DiagnosticsMetricsTest, FlagsAgainstTheReference) {
   EXPECT_TRUE(std::isnan(DiagnosticsMetrics(Table(), {}, &late).at("flag_precision")));
 }
 
+// The engines' weights are plain means over the updates in the window that
+// carry a value, registered or not (the engine selection reports a weight
+// for every scan); a NaN (no camera) is skipped; no column gives NaN.
+TEST(DiagnosticsMetricsTest, EngineWeightsAreMeansOfTheirColumns) {
+  DiagnosticsTable t;
+  for (const char* e : {"lidar_weight_", "vision_weight_"}) {
+    for (const char* a : {"x", "y", "z", "roll", "pitch", "yaw"}) t.columns.push_back(std::string(e) + a);
+  }
+  const double nan = std::nan("");
+  t.Add(FromSeconds(1.0), {0.2, 1, 1, 1, 1, 1, 0.8, 0, 0, 0, 0, 0});
+  t.Add(FromSeconds(2.0), {0.4, 1, 1, 1, 1, 0.5, 0.6, 0, 0, 0, 0, 0.5});
+  t.Add(FromSeconds(3.0), {1.0, 1, 1, 1, 1, 1, nan, nan, nan, nan, nan, nan});
+  const auto m = DiagnosticsMetrics(t, {});
+  EXPECT_DOUBLE_EQ(m.at("lidar_weight_x"), (0.2 + 0.4 + 1.0) / 3.0);
+  EXPECT_DOUBLE_EQ(m.at("lidar_weight_yaw"), (1 + 0.5 + 1) / 3.0);
+  EXPECT_DOUBLE_EQ(m.at("vision_weight_x"), 0.7);  // the NaN at 3 s is left out
+  EXPECT_DOUBLE_EQ(m.at("vision_weight_yaw"), 0.25);
+  const auto w = DiagnosticsMetrics(t, {{FromSeconds(1.5), FromSeconds(3.0)}});
+  EXPECT_DOUBLE_EQ(w.at("lidar_weight_x"), 0.7);
+  EXPECT_DOUBLE_EQ(w.at("vision_weight_x"), 0.6);
+  const auto late = DiagnosticsMetrics(t, {{FromSeconds(2.5), FromSeconds(3.5)}});
+  EXPECT_TRUE(std::isnan(late.at("vision_weight_x")));
+  // The confidences' columns are absent: those metrics are NaN.
+  EXPECT_TRUE(std::isnan(m.at("confidence_x")));
+  EXPECT_TRUE(std::isnan(DiagnosticsMetrics(Table(), {}).at("vision_weight_x")));
+}
+
 TEST(DiagnosticsMetricsTest, TableWithoutConfidencesGivesNaN) {
   DiagnosticsTable t;
   t.columns = {"something"};

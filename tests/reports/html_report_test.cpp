@@ -81,6 +81,36 @@ TEST(HtmlReportTest, PlotsTheDirectionConfidenceOfEstimatorsThatReportIt) {
   EXPECT_THAT(html, Not(HasSubstr("Direction confidence of dr")));
 }
 
+// With per-axis engine weights: the trajectory coloured by the engines
+// carrying it, one line per carrier, and both engines' weights over time.
+TEST(HtmlReportTest, ColoursTheTrajectoryByTheEnginesCarryingIt) {
+  RunReport report = SampleReport(6.0);
+  report.estimators[0].seeds[0].diagnostics = testing_support::SampleEngineDiagnostics(6.0);
+  const std::string html = HtmlReportText(report);
+  const auto contains = [&html](const std::string& text) { return html.find(text) != std::string::npos; };
+  const auto legend = [&contains](const std::string& label) { return contains(">" + label + "<title>"); };
+  EXPECT_TRUE(contains("<h2>Engines carrying so (seed 7)</h2>"));
+  EXPECT_TRUE(contains("<title>Trajectory of so by the engines carrying it, seed 7</title>"));
+  // The three thirds, and no period carried by vision alone.
+  EXPECT_TRUE(legend("LiDAR"));
+  EXPECT_TRUE(legend("LiDAR + vision"));
+  EXPECT_TRUE(legend("inertial"));
+  EXPECT_FALSE(legend("vision"));
+  EXPECT_FALSE(legend("partly inertial"));
+  EXPECT_TRUE(contains("<h3>LiDAR's weight per axis</h3>"));
+  EXPECT_TRUE(contains("<h3>vision's weight per axis</h3>"));
+  EXPECT_TRUE(legend("w yaw"));
+  // No direction confidences in this table: no confidence plot.
+  EXPECT_FALSE(contains("Direction confidence of so"));
+  // Estimators without weights get neither, nor one whose vision weights
+  // are all NaN (no camera: the LiDAR carries it throughout).
+  EXPECT_EQ(HtmlReportText(SampleReport(6.0)).find("Engines carrying"), std::string::npos);
+  DiagnosticsTable& d = report.estimators[0].seeds[0].diagnostics;
+  const int vision_x = d.Column("vision_weight_x");
+  for (std::vector<double>& row : d.rows) row[static_cast<std::size_t>(vision_x)] = testing_support::kNaN;
+  EXPECT_EQ(HtmlReportText(report).find("Engines carrying"), std::string::npos);
+}
+
 TEST(HtmlReportTest, ListsTheEngineSwitchesOfTheFirstSeed) {
   const std::string html = HtmlReportText(SampleReport(8.0));
   EXPECT_THAT(html, HasSubstr("<h3>Engine switches</h3>"));

@@ -80,6 +80,25 @@ inline DiagnosticsTable SampleDiagnostics(double seconds) {
   return d;
 }
 
+// Per-scan diagnostics of an estimator with engine selection at 10 Hz over
+// `seconds`, in thirds: the LiDAR carries every axis; then vision carries x
+// (weight 0.9) and the LiDAR the rest; then both engines are off.
+inline DiagnosticsTable SampleEngineDiagnostics(double seconds) {
+  DiagnosticsTable d;
+  d.columns = {"lidar_on", "vision_on"};
+  for (const char* e : {"lidar_weight_", "vision_weight_"}) {
+    for (const char* a : {"x", "y", "z", "roll", "pitch", "yaw"}) d.columns.push_back(std::string(e) + a);
+  }
+  const int n = static_cast<int>(seconds * 10.0);
+  for (int k = 1; k <= n; ++k) {
+    const int third = 3 * (k - 1) / n;
+    const double vx = third == 0 ? 0.2 : 0.9;
+    const double on = third == 2 ? 0.0 : 1.0;
+    d.Add(FromSeconds(0.1 * k), {on, on, 1 - vx, 0.9, 0.9, 0.9, 0.9, 0.9, vx, 0.1, 0.1, 0.1, 0.1, 0.1});
+  }
+  return d;
+}
+
 // Seeds 7, 8, 9; estimators "so" (super_odometry, with per-scan
 // diagnostics) and "dr" (imu_dead_reckoning, without).
 // ate_rmse_m of "so" is 0.3, 0.1, 0.2 over the seeds (median 0.2, p90 0.28,

@@ -12,6 +12,10 @@
 //                            fraction the reference also calls weak
 //   flag_recall              of the (update, axis) pairs the reference calls
 //                            weak, the fraction flagged
+//   lidar_weight_<axis>,     mean share of the axis's exteroceptive
+//   vision_weight_<axis>     information each engine brings (the engine
+//                            selection's contribution), over the updates
+//                            that report one (NaN: no such column, or none)
 // The last two need a reference table (weak_<axis> columns, one row per
 // scan, stamped when the estimator received it: harness::
 // ReferenceAlignment) and pair each registered update with the reference
