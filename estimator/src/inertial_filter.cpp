@@ -151,8 +151,23 @@ void InertialFilter::FinishStaticInit() {
   Reset(rest, P);
 }
 
+Matrix15d InertialFilter::PredictedCovariance() const {
+  Matrix15d P = preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
+  if (inflated_) P += inflation_;
+  return P;
+}
+
+void InertialFilter::SetPoseInflation(double sigma_position_m, double sigma_rotation_rad) {
+  inflation_.setZero();
+  // Error states [δφ, δv, δp, δb_g, δb_a]: isotropic blocks, so the frame
+  // of each (IMU for δφ, world for δp) does not matter.
+  inflation_.block<3, 3>(0, 0).diagonal().setConstant(sigma_rotation_rad * sigma_rotation_rad);
+  inflation_.block<3, 3>(6, 6).diagonal().setConstant(sigma_position_m * sigma_position_m);
+  inflated_ = sigma_position_m > 0.0 || sigma_rotation_rad > 0.0;
+}
+
 InertialPosePrior InertialFilter::PosePrior() const {
-  const Matrix15d P_pred = preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
+  const Matrix15d P_pred = PredictedCovariance();
   const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
   InertialPosePrior prior;
   prior.X_WB = BodyPose(current_);
@@ -162,7 +177,7 @@ InertialPosePrior InertialFilter::PosePrior() const {
 }
 
 void InertialFilter::ConditionOnPose(const Pose& X_WB, const Matrix6d& covariance) {
-  const Matrix15d P_pred = preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
+  const Matrix15d P_pred = PredictedCovariance();
   const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
   const Matrix6d S = Symmetric(J * P_pred * J.transpose());
   const Eigen::LDLT<Matrix6d> S_ldlt(S);
@@ -191,7 +206,7 @@ StateEstimate InertialFilter::Estimate(EstimatorStatus status) const {
   e.X_WB = BodyPose(current_);
   const Pose X_IB = context_.X_BI.inverse();
   e.v_WB_W = current_.v_WI_W + current_.R_WI * (last_.w_I - bias_gyro_).cross(X_IB.translation());
-  const Matrix15d P = preintegration_->PropagateCovariance(state_k_, P_k_, bias_gyro_, bias_accel_);
+  const Matrix15d P = PredictedCovariance();
   const Eigen::Matrix<double, 6, 15> J = PoseJacobian(current_);
   e.covariance = J * P * J.transpose();
   e.b_g_I = bias_gyro_;

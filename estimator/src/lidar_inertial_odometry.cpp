@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -24,6 +25,13 @@ constexpr int kNeighbours = 5;
 
 // Status codes of the `registration` diagnostics column.
 constexpr double kRegistrationSkipped = -1.0;
+
+// Re-acquisition defaults of super_odometry: the visual engine drifts
+// 0.7-2.8 % of the distance it carries in the bundled worlds (vio in the
+// office, the dark corridor), and its yaw about 0.02° per metre (30 m in
+// the office with the LiDAR covered); the bounds leave a margin.
+constexpr double kReacquireDriftFraction = 0.03;
+constexpr double kReacquireRotationDegPerM = 0.05;
 
 double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -105,6 +113,11 @@ std::vector<ParamSpec> LioParamSpecs(LioVariant variant) {
          "an engine low for this long is switched off, s"},
         {"engine_on_window_s", defaults.selection.on_window_s, 0.1, 60.0,
          "an engine off whose would-be contribution stays above the threshold this long is switched on, s"},
+        {"reacquire_drift_fraction", kReacquireDriftFraction, 0.0, 1.0,
+         "while vision carries the pose without the LiDAR, its position sigma grows by this fraction of the "
+         "distance driven, so the returning LiDAR can pull it back onto the map; 0 disables"},
+        {"reacquire_rotation_deg_per_m", kReacquireRotationDegPerM, 0.0, 10.0,
+         "the same for the attitude sigma, degrees per metre driven"},
     };
     specs.insert(specs.begin() + 1, switches.begin(), switches.end());
   }
@@ -129,6 +142,8 @@ LioParams LioParamsFrom(const ParamMap& m, LioVariant variant) {
       p.selection.min_contribution = Num(m, "engine_min_contribution");
       p.selection.off_window_s = Num(m, "engine_off_window_s");
       p.selection.on_window_s = Num(m, "engine_on_window_s");
+      p.reacquire_drift_fraction = Num(m, "reacquire_drift_fraction");
+      p.reacquire_rotation_rad_per_m = Num(m, "reacquire_rotation_deg_per_m") * std::numbers::pi / 180.0;
       break;
     case LioVariant::kNoAdaptation:
       p.adaptive_feature_selection = p.adaptive_state_direction = p.obscurant_filter = p.adaptive_scale = false;
@@ -194,7 +209,7 @@ std::vector<std::string> DiagnosticColumns() {
         "neighbour_radius_m", "moment_scale_m", "map_voxels", "edge_map_voxels", "registration", "outer_iterations", "solver_iterations",
         "final_cost", "correction_m", "correction_rad", "deskew_outside", "bias_gyro_x", "bias_gyro_y",
         "bias_gyro_z", "bias_accel_x", "bias_accel_y", "bias_accel_z", "lidar_on", "vision_on", "vision_frames",
-        "vision_applied", "vision_inliers"}) {
+        "vision_applied", "vision_inliers", "reacquire_distance_m"}) {
     c.push_back(name);
   }
   // Each engine's share of the posterior information per axis (vision: the
@@ -408,6 +423,12 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   const auto t3 = Clock::now();
 
   const Pose X_pred = inertial_.PredictedPose();
+  // Re-acquisition: the distance vision has carried the pose since the
+  // LiDAR was last applied widens the prior of this registration.
+  if (vision_carried_m_ > 0.0) {
+    inertial_.SetPoseInflation(params_.reacquire_drift_fraction * vision_carried_m_,
+                               params_.reacquire_rotation_rad_per_m * vision_carried_m_);
+  }
   auto t4 = t3, t5 = t3;
   Pose X_WB = X_pred;
   set("registration", kRegistrationSkipped);
@@ -522,6 +543,17 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
     row[static_cast<std::size_t>(diagnostics_.Column("vision_weight_" + axis))] =
         tracker_ ? vision_contribution(i) : kNaN;
   }
+  // The re-acquisition distance: reset by a LiDAR update, grown over a scan
+  // period that vision carried without one.
+  const Eigen::Vector3d position = inertial_.PredictedPose().translation();
+  if (lidar_applied) {
+    vision_carried_m_ = 0.0;
+  } else if (vision_applied_ > 0 && (params_.reacquire_drift_fraction > 0.0 || params_.reacquire_rotation_rad_per_m > 0.0)) {
+    vision_carried_m_ += (position - last_scan_position_).norm();
+  }
+  last_scan_position_ = position;
+  inertial_.SetPoseInflation(0.0, 0.0);
+  set("reacquire_distance_m", vision_carried_m_);
   vision_information_.setZero();
   vision_frames_ = vision_applied_ = 0;
   set("map_voxels", static_cast<double>(map_.num_voxels()));

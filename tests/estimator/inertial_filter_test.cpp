@@ -64,5 +64,37 @@ TEST(InertialFilter, ConditioningOnAPoseMovesThePoseAndTakesItsCovariance) {
   EXPECT_EQ(e.status, EstimatorStatus::kOk);
 }
 
+// The pose inflation adds σ_p² to each position variance and σ_r² to each
+// attitude variance of the prior and the estimate (the IMU sits at the
+// body's origin here, so the error state's blocks are the pose's), leaves
+// the pose itself alone, and goes away when set to zero.
+TEST(InertialFilter, PoseInflationWidensThePriorByItsVariances) {
+  EstimatorContext c;
+  c.gyro_noise_density = 1e-4;
+  c.accel_noise_density = 1e-3;
+  c.gyro_random_walk = 1e-5;
+  c.accel_random_walk = 1e-4;
+  c.v_WB0_W = Eigen::Vector3d(1, 0, 0);
+  InertialFilter filter(c, 0.5);
+  ImuSample s;
+  s.a_I = -GravityW();
+  for (int k = 0; k <= 20; ++k) {
+    s.t = k * 5'000'000;
+    ASSERT_TRUE(filter.AddImu(s));
+  }
+  const InertialPosePrior before = filter.PosePrior();
+  const Matrix6d estimate_before = *filter.Estimate().covariance;
+  filter.SetPoseInflation(0.3, 0.01);
+  const InertialPosePrior wide = filter.PosePrior();
+  Vector6d added;
+  added << 0.09, 0.09, 0.09, 1e-4, 1e-4, 1e-4;
+  EXPECT_LT((wide.covariance - before.covariance - Matrix6d(added.asDiagonal())).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(wide.X_WB.isApprox(before.X_WB, 0.0));
+  EXPECT_NEAR((*filter.Estimate().covariance)(2, 2) - estimate_before(2, 2), 0.09, 1e-12);
+  EXPECT_NEAR((*filter.Estimate().covariance)(5, 5) - estimate_before(5, 5), 1e-4, 1e-12);
+  filter.SetPoseInflation(0.0, 0.0);
+  EXPECT_EQ(filter.PosePrior().covariance, before.covariance);
+}
+
 }  // namespace
 }  // namespace gauntlet::estimator

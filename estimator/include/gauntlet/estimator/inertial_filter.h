@@ -66,6 +66,13 @@ class InertialFilter {
   // state's covariance takes the solution's.
   void ConditionOnPose(const Pose& X_WB, const Matrix6d& covariance);
 
+  // Widens the pose covariance of the propagated state by σ_p² on each
+  // position axis and σ_r² on each attitude axis, until set again (0, 0
+  // removes it): a caller's model of drift the state does not carry, such
+  // as that of relative measurements applied as if their reference were
+  // exact. It enters PosePrior(), ConditionOnPose() and Estimate().
+  void SetPoseInflation(double sigma_position_m, double sigma_rotation_rad);
+
   // The estimate at time(), with covariance, biases and `status`.
   StateEstimate Estimate(EstimatorStatus status = EstimatorStatus::kOk) const;
 
@@ -81,6 +88,8 @@ class InertialFilter {
   void Start(const ImuSample& sample);
   void Reset(const NavState& state, const Matrix15d& P);
   void FinishStaticInit();
+  // The covariance propagated to time(), with the pose inflation.
+  Matrix15d PredictedCovariance() const;
 
   EstimatorContext context_;
   double static_init_s_ = 0.0;
@@ -96,6 +105,8 @@ class InertialFilter {
   NavState current_;                    // propagated to last_.t
   bool initialised_ = false;
   int resets_ = 0;
+  Matrix15d inflation_ = Matrix15d::Zero();
+  bool inflated_ = false;
   std::vector<ImuSample> static_window_;
 };
 

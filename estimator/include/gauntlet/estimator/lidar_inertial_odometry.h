@@ -119,6 +119,15 @@ struct LioParams {
   // visual engine; off, both stay on whatever they contribute.
   bool engine_selection = false;
   EngineSelectionParams selection;
+  // Re-acquisition after vision carried the pose without the LiDAR. Each
+  // visual measurement holds its keyframe's pose as exact, so the state's
+  // covariance does not grow with vision's drift and the returning LiDAR
+  // could not pull the estimate back onto its map. While the LiDAR is not
+  // applied and vision is, the pose covariance is widened by σ_p = this
+  // fraction of the distance vision carried and σ_r = the rotation per
+  // metre below (InertialFilter::SetPoseInflation); 0 disables it.
+  double reacquire_drift_fraction = 0.0;
+  double reacquire_rotation_rad_per_m = 0.0;
 };
 
 // The three estimator types built on this class.
@@ -186,6 +195,10 @@ class LidarInertialOdometry final : public Estimator {
   Vector6d vision_information_ = Vector6d::Zero();  // diagonal, summed over the frames
   int vision_frames_ = 0;
   int vision_applied_ = 0;
+  // Distance driven since the LiDAR was last applied over scan periods in
+  // which vision was (re-acquisition), m; the position at the last scan.
+  double vision_carried_m_ = 0.0;
+  Eigen::Vector3d last_scan_position_ = Eigen::Vector3d::Zero();
   int vision_inliers_ = 0;
 
   // The maps' frame O: the start position, z up, x along the start heading.
