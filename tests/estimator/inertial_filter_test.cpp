@@ -31,21 +31,32 @@ TEST(FusePoses, IsTheInformationWeightedMeanPerAxis) {
   EXPECT_NEAR(f.covariance(5, 5), 1.0 / 4e4, 1e-15);
 }
 
-TEST(InertialFilter, ConditioningOnAPoseMovesThePoseAndTakesItsCovariance) {
+// A filter moving at 1 m/s along x, level and unaccelerated (no static
+// window), after 0.1 s of IMU samples at 200 Hz.
+EstimatorContext MovingContext() {
   EstimatorContext c;
   c.gyro_noise_density = 1e-4;
   c.accel_noise_density = 1e-3;
   c.gyro_random_walk = 1e-5;
   c.accel_random_walk = 1e-4;
   c.initial_position_sigma_m = 0.1;
-  c.v_WB0_W = Eigen::Vector3d(1, 0, 0);  // moving: no static window
-  InertialFilter filter(c, 0.5);
+  c.v_WB0_W = Eigen::Vector3d(1, 0, 0);
+  return c;
+}
+
+ImuSample Feed(InertialFilter& filter) {
   ImuSample s;
-  s.a_I = -GravityW();  // level, unaccelerated
+  s.a_I = -GravityW();
   for (int k = 0; k <= 20; ++k) {
     s.t = k * 5'000'000;
-    ASSERT_TRUE(filter.AddImu(s));
+    EXPECT_TRUE(filter.AddImu(s));
   }
+  return s;
+}
+
+TEST(InertialFilter, ConditioningOnAPoseMovesThePoseAndTakesItsCovariance) {
+  InertialFilter filter(MovingContext(), 0.5);
+  const ImuSample s = Feed(filter);
   EXPECT_FALSE(filter.AddImu(s));  // not after the previous sample
   ASSERT_TRUE(filter.initialised());
   // 0.1 s at 1 m/s along x.
@@ -69,19 +80,8 @@ TEST(InertialFilter, ConditioningOnAPoseMovesThePoseAndTakesItsCovariance) {
 // body's origin here, so the error state's blocks are the pose's), leaves
 // the pose itself alone, and goes away when set to zero.
 TEST(InertialFilter, PoseInflationWidensThePriorByItsVariances) {
-  EstimatorContext c;
-  c.gyro_noise_density = 1e-4;
-  c.accel_noise_density = 1e-3;
-  c.gyro_random_walk = 1e-5;
-  c.accel_random_walk = 1e-4;
-  c.v_WB0_W = Eigen::Vector3d(1, 0, 0);
-  InertialFilter filter(c, 0.5);
-  ImuSample s;
-  s.a_I = -GravityW();
-  for (int k = 0; k <= 20; ++k) {
-    s.t = k * 5'000'000;
-    ASSERT_TRUE(filter.AddImu(s));
-  }
+  InertialFilter filter(MovingContext(), 0.5);
+  Feed(filter);
   const InertialPosePrior before = filter.PosePrior();
   const Matrix6d estimate_before = *filter.Estimate().covariance;
   filter.SetPoseInflation(0.3, 0.01);
