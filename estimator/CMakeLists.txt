@@ -29,8 +29,8 @@ target_include_directories(gauntlet_estimator_learned_imu PUBLIC ${CMAKE_CURRENT
 separate_arguments(torch_flags UNIX_COMMAND "${TORCH_CXX_FLAGS}")
 target_compile_options(gauntlet_estimator_learned_imu PRIVATE ${torch_flags})
 
-# The estimator interface, the factory and the baselines.
+# The estimator interface, the factory and the baselines. The learned
+# engine's header (no torch type) is part of super_odometry's parameters.
 gauntlet_library(gauntlet_estimator ${CMAKE_CURRENT_SOURCE_DIR}
                  PUBLIC gauntlet_core gauntlet_estimator_imu gauntlet_estimator_lidar gauntlet_estimator_visual
-                        gauntlet_estimator_fusion
-                 PRIVATE gauntlet_estimator_learned_imu)
+                        gauntlet_estimator_fusion gauntlet_estimator_learned_imu)

@@ -614,6 +614,16 @@ def outdoor_trail():
 # tunnel
 
 
+def rock_and_gravel(w):
+    """The caves' trackable surfaces: rock walls and a gravel floor."""
+    t_rock = w.texture("rock", "flat", (0.42, 0.38, 0.33), mark="random",
+                       markrgb=(0.2, 0.18, 0.16), random=0.2, size=128)
+    t_gravel = w.texture("gravel", "flat", (0.36, 0.34, 0.31), mark="random",
+                         markrgb=(0.6, 0.58, 0.55), random=0.15, size=128)
+    w.material("rock", (1, 1, 1, 1), FRICTION_WALL, t_rock, tile_m=2.0)
+    w.material("gravel", (1, 1, 1, 1), FRICTION_FLOOR, t_gravel, tile_m=2.0)
+
+
 class TunnelPath:
     """Centreline: 24 m straight, 75 deg left arc, 75 deg right arc (R 35 m), 50 m straight."""
 
@@ -657,12 +667,7 @@ def tunnel():
                "with rocks (spheres) bulging up to 0.4 m from the walls.",
                "Visually trackable: entrance and bends (rock and gravel textures).",
                "Textureless: the deep straight (plain shotcrete walls and ceiling)."])
-    t_rock = w.texture("rock", "flat", (0.42, 0.38, 0.33), mark="random",
-                       markrgb=(0.2, 0.18, 0.16), random=0.2, size=128)
-    t_gravel = w.texture("gravel", "flat", (0.36, 0.34, 0.31), mark="random",
-                         markrgb=(0.6, 0.58, 0.55), random=0.15, size=128)
-    w.material("rock", (1, 1, 1, 1), FRICTION_WALL, t_rock, tile_m=2.0)
-    w.material("gravel", (1, 1, 1, 1), FRICTION_FLOOR, t_gravel, tile_m=2.0)
+    rock_and_gravel(w)
     w.material("shotcrete", (0.55, 0.55, 0.53, 1), FRICTION_WALL)
     w.material("shotcrete_floor", (0.45, 0.45, 0.43, 1), FRICTION_FLOOR)
     w.material("boulder", (0.4, 0.37, 0.33, 1), FRICTION_WALL)
@@ -781,6 +786,105 @@ def tunnel():
     (x, y), _ = path.at(path.length - 2.5)
     wps.append((round(x, 4), round(y, 4), 0, 1.0))
     w.route("through", "from the apron through the portal and the S bend to 2.5 m before the dead end",
+            False, ALL_PLATFORMS, wps)
+    return w
+
+
+def tunnel_figure8():
+    """Two ring tunnels of radius R tangent at the origin: a figure-eight."""
+    R = 12.0          # centreline radius of each lobe, m
+    HW = 2.0          # half width of the passage, m
+    H = 3.2           # ceiling height, m
+    thick = 0.6
+    z_bot, z_top = -0.5, H + 0.4
+    rng = Rng(0xF16E8)
+    w = World("tunnel_figure8",
+              "A figure-eight cave tunnel: two ring tunnels of radius 12 m, 4 m wide and 3.2 m high, "
+              "tangent at a shared central passage, with rocky walls.",
+              ["Lobe centres (0, 12) and (0, -12); the centreline of each lobe is a",
+               "12 m circle and the two meet tangentially at the origin, where both",
+               "run along +x: a figure-eight drive passes the origin twice a lap.",
+               "Walls are 1.5 m box segments on each lobe's inner and outer circle;",
+               "where a lobe's outer wall would cross the other lobe's passage it",
+               "is left out, so the passages merge near the origin and the outer",
+               "walls close the wedges at x = +-7.2 m. Rocks (spheres) bulge up to",
+               "0.4 m from the walls. Floor gravel, walls and ceiling rock: visually",
+               "trackable everywhere."])
+    rock_and_gravel(w)
+    w.material("boulder", (0.4, 0.37, 0.33, 1), FRICTION_WALL)
+
+    ext_x, ext_y = R + HW + thick + 1.0, 2 * R + HW + thick + 1.0
+    w.comment("Floor and ceiling slabs over the whole figure-eight")
+    w.box("floor", "gravel", (-ext_x, -ext_y, z_bot), (ext_x, ext_y, 0))
+    w.box("ceiling", "rock", (-ext_x, -ext_y, H), (ext_x, ext_y, z_top))
+
+    centres = [(0.0, R), (0.0, -R)]
+
+    def inside_passage(p, c):
+        d = math.dist(p, c)
+        return R - HW + 0.05 < d < R + HW - 0.05
+
+    nseg = math.ceil(2 * math.pi * (R + HW) / 1.5)
+    rock_i = 0
+    for lobe, c in enumerate(centres):
+        other = centres[1 - lobe]
+        w.comment(f"Lobe {lobe + 1}: {nseg} segments on its inner and outer circle")
+        for side, radius in (("inner", R - HW - thick / 2), ("outer", R + HW + thick / 2)):
+            dth = 2 * math.pi / nseg
+            for i in range(nseg):
+                th = (i + 0.5) * dth
+                cen = (c[0] + radius * math.cos(th), c[1] + radius * math.sin(th))
+                face = (c[0] + (radius + (-1 if side == "outer" else 1) * thick / 2) * math.cos(th),
+                        c[1] + (radius + (-1 if side == "outer" else 1) * thick / 2) * math.sin(th))
+                if inside_passage(face, other) or inside_passage(cen, other):
+                    continue
+                half_along = radius * math.sin(dth / 2) + 0.05
+                psi = th + math.pi / 2
+                w.yawed_box(f"wall_{side}_{lobe + 1}_{i}", "rock", cen, half_along, thick / 2, z_bot, z_top,
+                            psi, Face.Y)
+                # Rocks on about half the segments, bulging at most 0.4 m
+                # into the passage (1.6 m stay free either side of the
+                # centreline); none within 8 m of the merge.
+                if math.dist(cen, (0.0, 0.0)) < 8.0 or i % 2 == 0 or rng.uniform(0, 1) < 0.4:
+                    continue
+                r = rng.uniform(0.45, 0.9)
+                protrude = rng.uniform(0.12, 0.4)
+                wall_r = R - HW if side == "inner" else R + HW
+                rr = wall_r + (r - protrude) * (-1 if side == "inner" else 1)
+                z = rng.uniform(0.0, 2.2) if rng.uniform(0, 1) < 0.6 else 0.0
+                w.sphere(f"rock_{rock_i}", "boulder", (c[0] + rr * math.cos(th), c[1] + rr * math.sin(th), z), r)
+                rock_i += 1
+
+    w.light((0, 0, 50), (0.5, 0.2, -1), 0.5, directional=True)
+    # Three lights per lobe (the renderer takes at most 8 in all).
+    for c in centres:
+        for k in range(3):
+            th = 2 * math.pi * k / 3 + math.pi / 2
+            w.light((c[0] + R * math.cos(th), c[1] + R * math.sin(th), H - 0.4), (0, 0, -1), 0.4,
+                    attenuation=(1, 0.15, 0.03))
+
+    w.bounds = ((-ext_x, -ext_y, z_bot), (ext_x, ext_y, z_top))
+    w.zone("merge", (-7.2, -HW - 1.0, -0.5), (7.2, HW + 1.0, H),
+           "the shared central passage where the two lobes meet")
+    w.zone("north", (-ext_x, 4.0, -0.5), (ext_x, ext_y, H), "the north lobe, away from the merge")
+    w.zone("south", (-ext_x, -ext_y, -0.5), (ext_x, -4.0, H), "the south lobe, away from the merge")
+    # Four 10 m stretches of passage, one per quarter lap, for degradations
+    # (smoke) and the windows that score them.
+    w.zone("north_end", (-5.0, 2 * R - 5.0, -0.5), (5.0, ext_y, H), "the far end of the north lobe")
+    w.zone("north_west", (-ext_x, R - 5.0, -0.5), (-R + 5.0, R + 5.0, H), "the west side of the north lobe")
+    w.zone("south_end", (-5.0, -ext_y, -0.5), (5.0, -2 * R + 5.0, H), "the far end of the south lobe")
+    w.zone("south_east", (R - 5.0, -R - 5.0, -0.5), (ext_x, -R + 5.0, H), "the east side of the south lobe")
+
+    # The figure8 route generator's points: from the origin along +x, the
+    # north lobe counter-clockwise, then the south lobe clockwise.
+    n = max(72, min(720, math.ceil(2 * math.pi * R / 0.5)))
+    wps = []
+    for lobe, (c, turn) in enumerate(((centres[0], 1), (centres[1], -1))):
+        for k in range(n):
+            th = -math.pi / 2 * turn + turn * 2 * math.pi * k / n
+            wps.append((round(c[0] + R * math.cos(th), 4), round(c[1] + R * math.sin(th), 4), 0, 1.5))
+    wps.append((0.0, 0.0, 0, 1.5))
+    w.route("figure8", "one lap of the figure-eight from the origin: the north lobe, then the south lobe",
             False, ALL_PLATFORMS, wps)
     return w
 
@@ -1266,8 +1370,8 @@ def long_corridor_textured():
     return long_corridor(textured=True)
 
 
-WORLDS = [calibration_box, office, long_corridor, long_corridor_textured, tunnel, open_field, multi_floor,
-          outdoor_trail]
+WORLDS = [calibration_box, office, long_corridor, long_corridor_textured, tunnel, tunnel_figure8, open_field,
+          multi_floor, outdoor_trail]
 
 
 def main():

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "gauntlet/core/axes.h"
 #include "gauntlet/estimator/scan_registration.h"
@@ -192,6 +193,41 @@ void InertialFilter::ConditionOnPose(const Pose& X_WB, const Matrix6d& covarianc
   bias_gyro_ += dx.segment<3>(9);
   bias_accel_ += dx.segment<3>(12);
   const Matrix15d P_post = P_pred - K * S * K.transpose() + K * covariance * K.transpose();
+  Reset(post, P_post);
+}
+
+void InertialFilter::ConditionOnVelocity(const Eigen::Vector3d& v_WI_W, const Eigen::Matrix3d& information) {
+  // The directions Λ measures, each with its variance 1/λ.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (information + information.transpose()));
+  const double floor = 1e-12 * std::max(1.0, eig.eigenvalues().cwiseAbs().maxCoeff());
+  std::vector<int> rows;
+  for (int k = 0; k < 3; ++k) {
+    if (eig.eigenvalues()(k) > floor) rows.push_back(k);
+  }
+  if (rows.empty()) return;
+  const int m = static_cast<int>(rows.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, 15);
+  Eigen::VectorXd innovation(m);
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(m, m);
+  for (int r = 0; r < m; ++r) {
+    const Eigen::Vector3d u = eig.eigenvectors().col(rows[static_cast<std::size_t>(r)]);
+    H.block<1, 3>(r, 3) = u.transpose();
+    innovation(r) = u.dot(v_WI_W - current_.v_WI_W);
+    R(r, r) = 1.0 / eig.eigenvalues()(rows[static_cast<std::size_t>(r)]);
+  }
+  const Matrix15d P_pred = PredictedCovariance();
+  const Eigen::MatrixXd S = H * P_pred * H.transpose() + R;
+  const Eigen::MatrixXd K = P_pred * H.transpose() * Eigen::LDLT<Eigen::MatrixXd>(S).solve(Eigen::MatrixXd::Identity(m, m));
+  const Eigen::Matrix<double, 15, 1> dx = K * innovation;
+  NavState post = current_;
+  post.R_WI = current_.R_WI * ExpSO3(dx.segment<3>(0));
+  post.v_WI_W += dx.segment<3>(3);
+  post.p_WI_W += dx.segment<3>(6);
+  bias_gyro_ += dx.segment<3>(9);
+  bias_accel_ += dx.segment<3>(12);
+  // Joseph form: stays positive semi-definite whatever the gain's rounding.
+  const Matrix15d I_KH = Matrix15d::Identity() - K * H;
+  const Matrix15d P_post = I_KH * P_pred * I_KH.transpose() + K * R * K.transpose();
   Reset(post, P_post);
 }
 

@@ -33,6 +33,9 @@ constexpr double kRegistrationSkipped = -1.0;
 constexpr double kReacquireDriftFraction = 0.03;
 constexpr double kReacquireRotationDegPerM = 0.05;
 
+// Coverage spans older than this are dropped: a learned window lasts 1 s.
+constexpr Timestamp kLearnedCoverageHistory_ns = 3'000'000'000;
+
 double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -41,6 +44,11 @@ double Num(const ParamMap& m, const char* key) { return std::get<double>(m.at(ke
 int Int(const ParamMap& m, const char* key) { return static_cast<int>(std::lround(Num(m, key))); }
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One period of a sensor's rate, ns (a tenth of a second when unknown).
+Timestamp PeriodNs(double rate_hz) {
+  return rate_hz > 0.0 ? static_cast<Timestamp>(std::llround(1e9 / rate_hz)) : 100'000'000;
+}
 
 }  // namespace
 
@@ -118,6 +126,23 @@ std::vector<ParamSpec> LioParamSpecs(LioVariant variant) {
          "distance driven, so the returning LiDAR can pull it back onto the map; 0 disables"},
         {"reacquire_rotation_deg_per_m", kReacquireRotationDegPerM, 0.0, 10.0,
          "the same for the attitude sigma, degrees per metre driven"},
+        {"learned_inertial", true, 0, 0,
+         "the learned inertial engine: its velocity enters where the LiDAR and vision leave an axis uncovered "
+         "(needs a 200 Hz IMU)"},
+        {"learned_model", defaults.learned.model, 0, 0,
+         "weights of the inertial network (gauntlet train-imu); relative paths from the source root"},
+        {"learned_head", std::string(""), 0, 0, "network head; empty: the robot's platform"},
+        {"learned_adapt", true, 0, 0,
+         "adapt LoRA adapters on line from the fusion's poses while the LiDAR or vision covers every axis"},
+        {"learned_learning_rate", defaults.learned.learning_rate, 1e-6, 1.0, "the online adaptation's Adam rate"},
+        {"learned_lora_rank", static_cast<double>(defaults.learned.lora_rank), 1.0, 64.0,
+         "rank of the LoRA adapters"},
+        {"learned_batch", static_cast<double>(defaults.learned.batch), 1.0, 256.0,
+         "labelled windows per adaptation step (one step per 1 s window)"},
+        {"learned_min_windows", static_cast<double>(defaults.learned.min_windows), 1.0, 1e6,
+         "labelled windows before the first adaptation step"},
+        {"learned_label_coverage", defaults.learned_label_coverage, 0.0, 1.0,
+         "a window the exteroceptive engines cover at least this much on every axis labels the adaptation"},
     };
     specs.insert(specs.begin() + 1, switches.begin(), switches.end());
   }
@@ -144,6 +169,16 @@ LioParams LioParamsFrom(const ParamMap& m, LioVariant variant) {
       p.selection.on_window_s = Num(m, "engine_on_window_s");
       p.reacquire_drift_fraction = Num(m, "reacquire_drift_fraction");
       p.reacquire_rotation_rad_per_m = Num(m, "reacquire_rotation_deg_per_m") * std::numbers::pi / 180.0;
+      p.learned_inertial = flag("learned_inertial");
+      p.learned.model = std::get<std::string>(m.at("learned_model"));
+      p.learned.head = std::get<std::string>(m.at("learned_head"));
+      p.learned.adapt = flag("learned_adapt");
+      p.learned.learning_rate = Num(m, "learned_learning_rate");
+      p.learned.lora_rank = Int(m, "learned_lora_rank");
+      p.learned.batch = Int(m, "learned_batch");
+      p.learned.min_windows = Int(m, "learned_min_windows");
+      p.learned.capacity = std::max(p.learned.capacity, p.learned.batch);
+      p.learned_label_coverage = Num(m, "learned_label_coverage");
       break;
     case LioVariant::kNoAdaptation:
       p.adaptive_feature_selection = p.adaptive_state_direction = p.obscurant_filter = p.adaptive_scale = false;
@@ -209,13 +244,18 @@ std::vector<std::string> DiagnosticColumns() {
         "neighbour_radius_m", "moment_scale_m", "map_voxels", "edge_map_voxels", "registration", "outer_iterations", "solver_iterations",
         "final_cost", "correction_m", "correction_rad", "deskew_outside", "bias_gyro_x", "bias_gyro_y",
         "bias_gyro_z", "bias_accel_x", "bias_accel_y", "bias_accel_z", "lidar_on", "vision_on", "vision_frames",
-        "vision_applied", "vision_inliers", "reacquire_distance_m"}) {
+        "vision_applied", "vision_inliers", "reacquire_distance_m", "learned_on", "learned_adaptation_steps",
+        "learned_loss", "learned_v_x", "learned_v_y", "learned_v_z", "learned_sigma_x", "learned_sigma_y",
+        "learned_sigma_z"}) {
     c.push_back(name);
   }
   // Each engine's share of the posterior information per axis (vision: the
   // mean over its frames since the previous scan).
   for (std::string_view axis : kAxisNames) c.push_back("lidar_weight_" + std::string(axis));
   for (std::string_view axis : kAxisNames) c.push_back("vision_weight_" + std::string(axis));
+  // The learned engine's blend β per axis at its latest window (0 on the
+  // rotation axes, which it does not measure).
+  for (std::string_view axis : kAxisNames) c.push_back("learned_imu_weight_" + std::string(axis));
   return c;
 }
 
@@ -260,6 +300,7 @@ LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& 
   if (params_.vision && (has_stereo || !params_.visual.camera.empty())) {
     tracker_ = std::make_unique<VisualTracker>(name_, params_.visual, context_);
   }
+  if (params_.learned_inertial) learned_ = std::make_unique<LearnedInertialEngine>(params_.learned, context_, path);
   diagnostics_.columns = DiagnosticColumns();
   timing_.columns = TimingColumns();
   // The maps live in the start frame: the start position, z up, x along the
@@ -270,6 +311,8 @@ LidarInertialOdometry::LidarInertialOdometry(std::string name, const LioParams& 
   X_WO_ = MakePose(RotZ(yaw0), context_.X_WB0.translation());
   X_OW_ = X_WO_.inverse();
 }
+
+LidarInertialOdometry::~LidarInertialOdometry() = default;
 
 void LidarInertialOdometry::RestartSweep() {
   sweep_resets_ = inertial_.resets();
@@ -295,6 +338,7 @@ void LidarInertialOdometry::AddImage(const CameraFrame& frame) {
     tracker_->Apply(*u, inertial_);
     if (u->applied) {
       ++vision_applied_;
+      if (learned_) AddSpan(vision_coverage_, inertial_.time(), PeriodNs(tracker_->camera().rate_hz), Eigen::Vector3d::Ones());
       // The sweep so far moves with the correction (a reset would lose
       // the poses of its earlier rays).
       if (!sweep_poses_.empty() && sweep_poses_.back().t == inertial_.time()) sweep_poses_.pop_back();
@@ -315,6 +359,95 @@ void LidarInertialOdometry::AddImu(const ImuSample& sample) {
   while (sweep_poses_.size() > 2 && sweep_poses_.front().t < sample.t - kSweepHistory_ns) {
     sweep_poses_.pop_front();
   }
+  if (learned_) RunLearned(sample);
+}
+
+void LidarInertialOdometry::AddSpan(std::deque<CoverageSpan>& spans, Timestamp t, Timestamp period,
+                                    const Eigen::Vector3d& e) {
+  // A span runs from the previous one's end, or one sensor period back
+  // when it is the first or follows a gap.
+  const bool follows = !spans.empty() && t - spans.back().t1 <= 2 * period;
+  const Timestamp t0 = follows ? spans.back().t1 : t - period;
+  if (t0 >= t) return;
+  spans.push_back({t0, t, e});
+  while (spans.size() > 2 && spans.front().t1 < t - kLearnedCoverageHistory_ns) spans.pop_front();
+}
+
+Eigen::Vector3d LidarInertialOdometry::Coverage(const std::deque<CoverageSpan>& spans, Timestamp t_a,
+                                                Timestamp t_b) {
+  if (spans.empty() || t_b <= t_a) return Eigen::Vector3d::Zero();
+  // Time after the last span counts as covered when the next is simply not
+  // in yet (within 1.5 periods), and as uncovered once the source has
+  // stopped; time before the first span is uncovered.
+  const CoverageSpan& last = spans.back();
+  const Timestamp period = std::max<Timestamp>(1, last.t1 - last.t0);
+  const Timestamp end = t_b - last.t1 <= period + period / 2 ? std::min(t_b, last.t1) : t_b;
+  if (end <= t_a) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d covered = Eigen::Vector3d::Zero();
+  for (const CoverageSpan& s : spans) {
+    const Timestamp overlap = std::min(s.t1, end) - std::max(s.t0, t_a);
+    if (overlap > 0) covered += s.e * static_cast<double>(overlap);
+  }
+  return (covered / static_cast<double>(end - t_a)).cwiseMin(1.0).cwiseMax(0.0);
+}
+
+void LidarInertialOdometry::RunLearned(const ImuSample& sample) {
+  const Pose X_WB = inertial_.PredictedPose();
+  if (learned_window_) learned_window_->Integrate(learned_last_, sample);
+  learned_last_ = sample;
+  const std::optional<LearnedWindow> w =
+      learned_->Add(sample, X_WB, inertial_.bias_gyro(), inertial_.bias_accel());
+  if (!w) {
+    if (!learned_window_) learned_window_.emplace(inertial_.bias_gyro(), inertial_.bias_accel(), inertial_.noise());
+    return;
+  }
+  // The window's preintegration is complete; the next starts here.
+  const ImuPreintegration window = *learned_window_;
+  learned_window_.emplace(inertial_.bias_gyro(), inertial_.bias_accel(), inertial_.noise());
+  if (!inertial_.initialised()) return;
+
+  const Eigen::Vector3d e =
+      Coverage(lidar_coverage_, w->t_a, w->t_b).cwiseMax(Coverage(vision_coverage_, w->t_a, w->t_b));
+  const double T = ToSeconds(w->t_b - w->t_a);
+  const Eigen::Matrix3d R_WB_a = w->X_WB_a.linear();
+  learned_v_B_ = w->v_B;
+  learned_sigma_B_ = w->variance_B.cwiseSqrt();
+  // Adaptation: a window the exteroceptive engines covered labels itself
+  // with the fusion's displacement over it.
+  if (e.minCoeff() >= params_.learned_label_coverage) {
+    const Eigen::Vector3d label = R_WB_a.transpose() * (X_WB.translation() - w->X_WB_a.translation()) / T;
+    if (const std::optional<double> loss = learned_->Label(label)) learned_loss_ = *loss;
+  }
+  // The blend, per body axis.
+  learned_weight_ = (Eigen::Vector3d::Ones() - e).cwiseMax(0.0);
+  const bool on = learned_weight_.maxCoeff() >= 0.5;
+  if (params_.engine_selection && on != learned_on_) {
+    std::string axes;
+    for (int i = 0; i < 3; ++i) {
+      if (learned_weight_(i) >= 0.5) axes += (axes.empty() ? "" : ", ") + std::string(kAxisNames[static_cast<std::size_t>(i)]);
+    }
+    events_.push_back({w->t_b, "learned_imu", on,
+                       on ? "the LiDAR and vision covered axis " + axes + " under half of the last 1 s window"
+                          : "the LiDAR or vision covered every axis over half of the last 1 s window"});
+  }
+  learned_on_ = on;
+  if (learned_weight_.maxCoeff() <= 0.0) return;
+
+  // The mean body velocity as the IMU's velocity now (header).
+  const Eigen::Vector3d p_BI = context_.X_BI.translation();
+  const Eigen::Matrix3d R_WI_a = R_WB_a * context_.X_BI.linear();
+  const PreintegratedDelta d = window.Corrected(inertial_.bias_gyro(), inertial_.bias_accel());
+  const Eigen::Vector3d v_mean_I = R_WB_a * w->v_B + (X_WB.linear() - R_WB_a) * p_BI / T;
+  const Eigen::Vector3d v_b = v_mean_I + 0.5 * GravityW() * T + R_WI_a * (d.dv - d.dp / T);
+  Eigen::Vector3d weight_per_variance;
+  for (int i = 0; i < 3; ++i) weight_per_variance(i) = learned_weight_(i) / std::max(w->variance_B(i), 1e-8);
+  const Eigen::Matrix3d information = R_WB_a * weight_per_variance.asDiagonal() * R_WB_a.transpose();
+  const Pose X_pred = inertial_.PredictedPose();
+  inertial_.ConditionOnVelocity(v_b, information);
+  if (!sweep_poses_.empty() && sweep_poses_.back().t == inertial_.time()) sweep_poses_.pop_back();
+  const Pose correction = inertial_.PredictedPose() * X_pred.inverse();
+  ShiftSweep(correction);
+  if (tracker_) tracker_->Shift(inertial_, correction);
 }
 
 Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius_m,
@@ -548,12 +681,29 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   const Eigen::Vector3d position = inertial_.PredictedPose().translation();
   if (lidar_applied) {
     vision_carried_m_ = 0.0;
-  } else if (vision_applied_ > 0 && (params_.reacquire_drift_fraction > 0.0 || params_.reacquire_rotation_rad_per_m > 0.0)) {
-    vision_carried_m_ += (position - last_scan_position_).norm();
+  } else if (last_scan_position_ && vision_applied_ > 0 &&
+             (params_.reacquire_drift_fraction > 0.0 || params_.reacquire_rotation_rad_per_m > 0.0)) {
+    vision_carried_m_ += (position - *last_scan_position_).norm();
   }
   last_scan_position_ = position;
   inertial_.SetPoseInflation(0.0, 0.0);
   set("reacquire_distance_m", vision_carried_m_);
+  if (learned_) {
+    AddSpan(lidar_coverage_, t_ref, PeriodNs(lidar_.rate_hz),
+            lidar_applied ? Eigen::Vector3d::Ones() : Eigen::Vector3d::Zero());
+    set("learned_on", learned_on_ ? 1.0 : 0.0);
+    set("learned_adaptation_steps", learned_->adaptation_steps());
+    set("learned_loss", learned_loss_);
+    for (int i = 0; i < 3; ++i) {
+      row[static_cast<std::size_t>(diagnostics_.Column("learned_v_x") + i)] = learned_v_B_(i);
+      row[static_cast<std::size_t>(diagnostics_.Column("learned_sigma_x") + i)] = learned_sigma_B_(i);
+    }
+  }
+  for (int i = 0; i < 6; ++i) {
+    row[static_cast<std::size_t>(diagnostics_.Column("learned_imu_weight_" +
+                                                     std::string(kAxisNames[static_cast<std::size_t>(i)])))] =
+        !learned_ ? kNaN : i < 3 ? learned_weight_(i) : 0.0;
+  }
   vision_information_.setZero();
   vision_frames_ = vision_applied_ = 0;
   set("map_voxels", static_cast<double>(map_.num_voxels()));

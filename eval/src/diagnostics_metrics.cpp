@@ -12,7 +12,7 @@ namespace {
 constexpr std::array<std::string_view, 6> kAxes = {"x", "y", "z", "roll", "pitch", "yaw"};
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Engines with per-axis weight columns (<engine>_weight_<axis>).
-constexpr std::array<std::string_view, 2> kEngines = {"lidar", "vision"};
+constexpr std::array<std::string_view, 3> kEngines = {"lidar", "vision", "learned_imu"};
 // A reference row pairs with an update within this of it, ns.
 constexpr Timestamp kMatchNs = 1'000'000;
 
@@ -53,9 +53,13 @@ std::map<std::string, std::string> DiagnosticsMetricDefinitions() {
   for (std::string_view e : kEngines) {
     for (std::string_view a : kAxes) {
       out[std::string(e) + "_weight_" + std::string(a)] =
-          "mean share of the exteroceptive information on the " + std::string(a) + " axis that " +
-          std::string(e == "lidar" ? "the LiDAR" : "vision") +
-          " brings (adaptive engine selection), over the updates that report it, [0, 1]";
+          e == "learned_imu"
+              ? "mean weight of the learned inertial engine's velocity on the " + std::string(a) +
+                    " axis (the share of its 1 s windows the LiDAR and vision left uncovered), over the updates "
+                    "that report it, [0, 1]"
+              : "mean share of the exteroceptive information on the " + std::string(a) + " axis that " +
+                    std::string(e == "lidar" ? "the LiDAR" : "vision") +
+                    " brings (adaptive engine selection), over the updates that report it, [0, 1]";
     }
   }
   out["weak_fraction"] = "fraction of registered LiDAR updates that flag any axis weak";

@@ -30,9 +30,12 @@ std::map<std::string, double> EngineMetrics(const std::vector<EngineEvent>& all,
   }
   const std::vector<Interval> intervals = window.empty() ? std::vector<Interval>{{run_start, run_end}} : window;
   const double inf = std::numeric_limits<double>::infinity();
-  // On at a time: the state after the last event at or before it.
+  // On at a time: the state after the last event at or before it. The
+  // exteroceptive engines start on; the learned inertial engine, the
+  // fallback, starts off.
+  const bool starts_on = engine != "learned_imu";
   const auto on_at = [&](Timestamp t) {
-    bool on = true;
+    bool on = starts_on;
     for (const EngineEvent& e : events) {
       if (e.t > t) break;
       on = e.on;

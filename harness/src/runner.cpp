@@ -508,7 +508,7 @@ SeedRun RunSeed(const Scenario& scenario, std::uint64_t seed, std::atomic<std::i
     Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
     for (const auto& s : window) {
       w_mean += s.w_WI_I;
-      f_mean += s.f_I;
+      f_mean += s.f_I + s.f_mount_I;
     }
     w_mean /= static_cast<double>(window.size());
     f_mean /= static_cast<double>(window.size());

@@ -1511,7 +1511,9 @@ std::vector<eval::Assertion> ReadExpect(const Value* v, const Scenario& s, const
       // The engine of an engine metric, and an estimator that selects engines.
       const Value& engine = m.Require("engine");
       a.engine = ReadString(engine, m.PathOf("engine"));
-      if (a.engine != "lidar" && a.engine != "vision") Fail(engine, m.PathOf("engine"), "unknown engine; valid: lidar, vision");
+      if (a.engine != "lidar" && a.engine != "vision" && a.engine != "learned_imu") {
+        Fail(engine, m.PathOf("engine"), "unknown engine; valid: lidar, vision, learned_imu");
+      }
       if (a.estimator.empty()) Fail(item, m.path(), "an engine metric must name its estimator (estimator: <name>)");
       const auto spec = std::find_if(s.estimators.begin(), s.estimators.end(),
                                      [&](const EstimatorSpec& e) { return e.name == a.estimator; });

@@ -397,14 +397,16 @@ std::string TrajectoryPlot(const RunReport& report) {
 // Which engines carry a LiDAR update's period (the engine selection's
 // per-axis weights): an axis is carried by the switched-on engine with the
 // larger share of its information, by the inertial engine when neither
-// switched-on engine measures it. Periods are classed by their axes.
-enum class Carrier { kLidar, kVision, kLidarAndVision, kInertial, kPartlyInertial };
-constexpr std::array<const char*, 5> kCarrierLabels = {"LiDAR", "vision", "LiDAR + vision",
-                                                       "inertial", "partly inertial"};
-constexpr std::array<const char*, 5> kCarrierColours = {"#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f", "#d62728"};
+// switched-on engine measures it. Periods are classed by their axes; an
+// inertial period is the learned inertial engine's while it is on.
+enum class Carrier { kLidar, kVision, kLidarAndVision, kInertial, kPartlyInertial, kLearnedInertial };
+constexpr std::array<const char*, 6> kCarrierLabels = {"LiDAR", "vision", "LiDAR + vision",
+                                                       "inertial", "partly inertial", "learned inertial"};
+constexpr std::array<const char*, 6> kCarrierColours = {"#1f77b4", "#ff7f0e", "#2ca02c",
+                                                        "#7f7f7f", "#d62728", "#9467bd"};
 
 Carrier CarrierOf(const DiagnosticsTable& d, std::size_t r, int lidar_w, int vision_w, int lidar_on,
-                  int vision_on) {
+                  int vision_on, int learned_on) {
   const std::vector<double>& row = d.rows[r];
   const auto at = [&row](int c, int a = 0) { return c < 0 ? kNaN : row[static_cast<std::size_t>(c + a)]; };
   const bool l_on = lidar_on < 0 || at(lidar_on) != 0.0;
@@ -416,7 +418,10 @@ Carrier CarrierOf(const DiagnosticsTable& d, std::size_t r, int lidar_w, int vis
     if (!(l > 0.0) && !(v > 0.0)) continue;
     (v > l ? by_vision : by_lidar) += 1;
   }
-  if (by_lidar + by_vision < 6) return by_lidar + by_vision == 0 ? Carrier::kInertial : Carrier::kPartlyInertial;
+  if (by_lidar + by_vision < 6) {
+    if (learned_on >= 0 && at(learned_on) == 1.0) return Carrier::kLearnedInertial;
+    return by_lidar + by_vision == 0 ? Carrier::kInertial : Carrier::kPartlyInertial;
+  }
   if (by_vision == 0) return Carrier::kLidar;
   return by_lidar == 0 ? Carrier::kVision : Carrier::kLidarAndVision;
 }
@@ -439,6 +444,7 @@ std::string CarrierTrajectoryPlot(const RunReport& report, const EstimatorResult
   if (estimate == nullptr) return "";
   const int lidar_on = d.Column("lidar_on");
   const int vision_on = d.Column("vision_on");
+  const int learned_on = d.Column("learned_on");
   std::vector<Line> lines;
   std::vector<LegendEntry> legend;
   const GroundTruthTrajectory* truth = PrimaryTruth(report);
@@ -455,7 +461,7 @@ std::string CarrierTrajectoryPlot(const RunReport& report, const EstimatorResult
   for (const StateEstimate& s : *estimate) {
     if (s.status == EstimatorStatus::kNotInitialized) continue;
     while (r + 1 < d.rows.size() && d.t[r] < s.t) ++r;
-    const int carrier = static_cast<int>(CarrierOf(d, r, lidar_w, vision_w, lidar_on, vision_on));
+    const int carrier = static_cast<int>(CarrierOf(d, r, lidar_w, vision_w, lidar_on, vision_on, learned_on));
     const Point2 p{s.X_WB.translation().x(), s.X_WB.translation().y()};
     if (carrier != previous && previous >= 0) {
       by_carrier[static_cast<std::size_t>(previous)].points.push_back(p);  // no gap between colours

@@ -120,14 +120,73 @@ constexpr double kHandheldHeight = 1.3;    // chest height
 constexpr double kQuadrupedHeight = 0.365; // trunk origin at 0.30 m leg stance
 constexpr double kAtvHeight = 0.53;        // chassis centre on 0.33 m wheels, springs settled
 
+// Rolling vibration of a four-wheeled platform. Each wheel's tread has
+// kLugs lugs, and each lug that meets the ground shakes the chassis. The
+// rigid bodies on stiff contacts of the physics do not produce this, so the
+// IMU's mount is given it: a vertical acceleration, body z, of
+//   a = Σ_i (k / 4) v_i sin(N θ_i),
+// with θ_i each wheel's angle and v_i = |θ̇_i| r its rim speed. Its
+// frequency is N v / (2π r), and it rises with the speed, as does its
+// amplitude, as on a real wheeled vehicle. This is what lets a learned
+// inertial odometry read a constant speed from the IMU, as the walker's
+// cadence and the multirotor's rotor drag do. The four wheels roll in phase
+// on a straight. In a steady turn the two sides roll at different speeds
+// and their lugs beat (0.8 Hz at 1.5 m/s on a 12 m radius), so the
+// amplitude swings. A vehicle at rest, or one turning in place, sees none
+// of it: the left and right lugs then cancel. The mount's displacement,
+// a / (2π f)², and its velocity swing are fractions of a millimetre and of
+// a centimetre per second, with zero mean.
+class RollingVibration {
+ public:
+  static constexpr double kLugs = 8.0;
+  // The wheels are the hinge joints wheel_{front,rear}_{left,right}; r in
+  // m, k in (m/s²) per m/s of rim speed.
+  RollingVibration(const mjModel* m, int base, double wheel_radius_m, double per_speed)
+      : base_(base), radius_m_(wheel_radius_m), per_speed_(per_speed) {
+    const std::array<const char*, 4> wheels = {"wheel_front_left", "wheel_rear_left", "wheel_front_right",
+                                               "wheel_rear_right"};
+    for (std::size_t i = 0; i < wheels.size(); ++i) {
+      const int joint = mj_name2id(m, mjOBJ_JOINT, wheels[i]);
+      if (joint < 0) throw RunError(std::string("platform model has no joint '") + wheels[i] + "'");
+      qpos_[i] = m->jnt_qposadr[joint];
+      dof_[i] = m->jnt_dofadr[joint];
+    }
+  }
+
+  // The vibration's specific force, IMU frame, at the state of d.
+  Eigen::Vector3d At(const mjData* d, int imu_site) const {
+    double a = 0.0;
+    for (std::size_t i = 0; i < qpos_.size(); ++i) {
+      const double rim_speed = std::abs(d->qvel[dof_[i]]) * radius_m_;
+      a += 0.25 * per_speed_ * rim_speed * std::sin(kLugs * d->qpos[qpos_[i]]);
+    }
+    // Body z in the IMU's frame.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WI(d->site_xmat + 9 * imu_site);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(d->xmat + 9 * base_);
+    return a * (R_WI.transpose() * R_WB.col(2));
+  }
+
+ private:
+  int base_;
+  double radius_m_, per_speed_;
+  std::array<int, 4> qpos_{}, dof_{};
+};
+
 // ugv: pure pursuit on a skid-steer base, speed from the reference's
-// progress along the route.
+// progress along the route; its IMU mount feels the tread's rolling
+// vibration (RollingVibration, k = 0.5: 0.5 m/s² at 1 m/s; 12.7 Hz per
+// m/s on its 0.1 m wheels, 45 Hz at the 3.5 m/s limit).
 class UgvDriver final : public Driver {
  public:
   UgvDriver(const mjModel* m, int base, const Path& path)
       : base_(base), path_(path), ref_(path, {0.6, 0.5, 0.6}, kUgvHeight, 3.0),
         left_{ActuatorId(m, "wheel_front_left"), ActuatorId(m, "wheel_rear_left")},
-        right_{ActuatorId(m, "wheel_front_right"), ActuatorId(m, "wheel_rear_right")} {}
+        right_{ActuatorId(m, "wheel_front_right"), ActuatorId(m, "wheel_rear_right")},
+        vibration_(m, base, kWheelRadius, 0.5) {}
+
+  Eigen::Vector3d MountVibration(const mjData* d, int imu_site) const override {
+    return vibration_.At(d, imu_site);
+  }
 
   void Control(const mjModel* m, mjData* d, double /*t_s*/, double dt_s) override {
     ref_.Advance(dt_s);
@@ -156,10 +215,9 @@ class UgvDriver final : public Driver {
     }
     lag_ = s_ref - s_robot_;
     constexpr double kTrack = 0.52;  // m, track width between the wheel centres
-    constexpr double kRadius = 0.1;  // m, wheel radius
     for (int i = 0; i < 2; ++i) {
-      d->ctrl[left_[i]] = (v_cmd - 0.5 * omega * kTrack) / kRadius;
-      d->ctrl[right_[i]] = (v_cmd + 0.5 * omega * kTrack) / kRadius;
+      d->ctrl[left_[i]] = (v_cmd - 0.5 * omega * kTrack) / kWheelRadius;
+      d->ctrl[right_[i]] = (v_cmd + 0.5 * omega * kTrack) / kWheelRadius;
     }
   }
 
@@ -176,7 +234,9 @@ class UgvDriver final : public Driver {
   int base_;
   const Path& path_;
   SmoothReference ref_;
+  static constexpr double kWheelRadius = 0.1;  // m
   std::array<int, 2> left_, right_;
+  RollingVibration vibration_;
   double s_robot_ = 0.0;
   double lag_ = 0.0;
 };
@@ -184,19 +244,26 @@ class UgvDriver final : public Driver {
 // atv: pure pursuit with Ackermann steering of the front wheels and all
 // four wheels driven at the speed of the reference's progress along the
 // route (the driven wheels share one speed; the tyres scrub a little in
-// turns, as on a vehicle with locked differentials).
+// turns, as on a vehicle with locked differentials). Its IMU mount feels
+// the tyres' rolling vibration (RollingVibration, k = 0.2: its suspension
+// keeps the chassis calmer than the ugv's; 3.9 Hz per m/s on its 0.33 m
+// wheels, 58 Hz at 15 m/s).
 class AtvDriver final : public Driver {
  public:
   AtvDriver(const mjModel* m, int base, const Path& path)
       : base_(base), path_(path), ref_(path, {2.0, 3.0, 8.0}, kAtvHeight, 3.0),
         steer_{ActuatorId(m, "steer_front_left"), ActuatorId(m, "steer_front_right")},
         wheels_{ActuatorId(m, "wheel_front_left"), ActuatorId(m, "wheel_front_right"),
-                ActuatorId(m, "wheel_rear_left"), ActuatorId(m, "wheel_rear_right")} {}
+                ActuatorId(m, "wheel_rear_left"), ActuatorId(m, "wheel_rear_right")},
+        vibration_(m, base, kWheelRadius, 0.2) {}
+
+  Eigen::Vector3d MountVibration(const mjData* d, int imu_site) const override {
+    return vibration_.At(d, imu_site);
+  }
 
   void Control(const mjModel* m, mjData* d, double /*t_s*/, double dt_s) override {
     constexpr double kWheelbase = 1.5;  // m, front to rear axle
     constexpr double kTrack = 1.3;      // m, between the wheel centres
-    constexpr double kRadius = 0.33;    // m, wheel radius
     ref_.Advance(dt_s);
     const BodyState s = ReadBody(m, d, base_);
     s_robot_ = path_.Project(s.p_W, s_robot_ - 1.0, s_robot_ + 5.0);
@@ -219,7 +286,7 @@ class AtvDriver final : public Driver {
     }
     d->ctrl[steer_[0]] = left;
     d->ctrl[steer_[1]] = right;
-    for (int w : wheels_) d->ctrl[w] = v_cmd / kRadius;
+    for (int w : wheels_) d->ctrl[w] = v_cmd / kWheelRadius;
     lag_ = s_ref - s_robot_;
   }
 
@@ -235,8 +302,10 @@ class AtvDriver final : public Driver {
   int base_;
   const Path& path_;
   SmoothReference ref_;
+  static constexpr double kWheelRadius = 0.33;  // m
   std::array<int, 2> steer_;
   std::array<int, 4> wheels_;
+  RollingVibration vibration_;
   double s_robot_ = 0.0;
   double lag_ = 0.0;
 };

@@ -49,6 +49,12 @@ class Driver {
   virtual double MaxTrackingError() const = 0;
   // Initialises joint positions for the start (legs), after qpos of the base is set.
   virtual void InitJoints(const mjModel* /*m*/, mjData* /*d*/) {}
+  // The specific force the IMU's mount feels and the rigid-body physics does
+  // not produce (a wheeled robot's rolling vibration), IMU frame, m/s², at
+  // the state of `d` after mj_step2's sensors. `imu_site` is the IMU's site.
+  virtual Eigen::Vector3d MountVibration(const mjData* /*d*/, int /*imu_site*/) const {
+    return Eigen::Vector3d::Zero();
+  }
 };
 
 // Creates the driver of a platform. `base` is the platform's body id.

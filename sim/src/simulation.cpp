@@ -339,6 +339,7 @@ SimSample Simulation::Step() {
   mj_step2(m, d);
   out.w_WI_I = {d->sensordata[s.gyro_adr], d->sensordata[s.gyro_adr + 1], d->sensordata[s.gyro_adr + 2]};
   out.f_I = {d->sensordata[s.accel_adr], d->sensordata[s.accel_adr + 1], d->sensordata[s.accel_adr + 2]};
+  out.f_mount_I = s.driver->MountVibration(d, s.imu_site);
   ++s.steps;
 
   // The run stops when the platform can no longer do what the scenario asks.

@@ -37,8 +37,9 @@ namespace fs = std::filesystem;
 
 const fs::path kWorldDir = fs::path(GAUNTLET_SOURCE_ROOT) / "assets" / "worlds";
 
-const std::vector<std::string> kWorlds = {"calibration_box", "office",      "long_corridor", "long_corridor_textured",
-                                          "tunnel",          "open_field",  "multi_floor",   "outdoor_trail"};
+const std::vector<std::string> kWorlds = {"calibration_box", "office",         "long_corridor",
+                                          "long_corridor_textured", "tunnel", "tunnel_figure8",
+                                          "open_field",      "multi_floor",    "outdoor_trail"};
 const std::set<std::string> kPlatforms = {"ugv", "quadruped", "handheld", "quadrotor", "atv"};
 
 // Route clearance (world rules): a platform 0.6 m wide keeps 0.5 m from any
@@ -431,6 +432,7 @@ const std::map<std::string, Catalogue>& Catalogues() {
        {{"corridor", "start_area", "end_area"}, {"traverse"}, {{"traverse", 300, 1e9}}, 300, 2.4,
         2.0}},
       {"tunnel", {{"entrance", "bend", "deep"}, {"through"}, {{"through", 150, 1e9}}, 0, 0, 2.0}},
+      {"tunnel_figure8", {{"merge", "north", "south", "north_end", "north_west", "south_end", "south_east"}, {"figure8"}, {{"figure8", 140, 160}}, 28, 50, 2.0}},
       {"open_field",
        {{"center", "far_edge"}, {"loop", "line"}, {{"loop", 150, 1e9}}, 200, 200, 3.0}},
       {"multi_floor",

@@ -1,6 +1,6 @@
 // Tests for estimator/src/inertial_filter.cpp: the information-weighted
-// fusion of two pose estimates against its closed form, and the update that
-// conditions the state on a pose.
+// fusion of two pose estimates against its closed form, and the updates
+// that condition the state on a pose and on a velocity.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -94,6 +94,57 @@ TEST(InertialFilter, PoseInflationWidensThePriorByItsVariances) {
   EXPECT_NEAR((*filter.Estimate().covariance)(5, 5) - estimate_before(5, 5), 1e-4, 1e-12);
   filter.SetPoseInflation(0.0, 0.0);
   EXPECT_EQ(filter.PosePrior().covariance, before.covariance);
+}
+
+// The velocity update is a scalar Kalman update on each direction it
+// measures: v⁺ = v + k (z − v) with k = P / (P + R). Two measurements of
+// variances R1 and R2 on fresh filters give k1 and k2; P from the first,
+// P = k1 R1 / (1 − k1), must predict the second. Directions the information
+// does not hold are not touched, and no information changes nothing.
+TEST(InertialFilter, AVelocityUpdateIsTheKalmanUpdateOnTheDirectionsItMeasures) {
+  const Eigen::Vector3d z(1.3, 0.0, 0.0);
+  const auto gain = [&](double variance) {
+    InertialFilter filter(MovingContext(), 0.5);
+    Feed(filter);
+    const Eigen::Vector3d before = filter.Estimate().v_WB_W;
+    Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+    information(0, 0) = 1.0 / variance;
+    filter.ConditionOnVelocity(z, information);
+    const Eigen::Vector3d after = filter.Estimate().v_WB_W;
+    EXPECT_NEAR(after.y(), before.y(), 1e-12);  // y and z are not measured
+    EXPECT_NEAR(after.z(), before.z(), 1e-12);
+    return (after.x() - before.x()) / (z.x() - before.x());
+  };
+  const double r1 = 1e-4, r2 = 4e-3;
+  const double k1 = gain(r1), k2 = gain(r2);
+  ASSERT_GT(k1, 0.0);
+  ASSERT_LT(k1, 1.0);
+  const double P = k1 * r1 / (1.0 - k1);
+  EXPECT_NEAR(k2, P / (P + r2), 1e-9);
+  EXPECT_NEAR(gain(1e-14), 1.0, 1e-6);  // an exact measurement is taken whole
+
+  InertialFilter filter(MovingContext(), 0.5);
+  Feed(filter);
+  const StateEstimate before = filter.Estimate();
+  const int resets = filter.resets();
+  filter.ConditionOnVelocity(z, Eigen::Matrix3d::Zero());
+  EXPECT_EQ(filter.resets(), resets);
+  EXPECT_EQ(filter.Estimate().v_WB_W, before.v_WB_W);
+  EXPECT_EQ(*filter.Estimate().covariance, *before.covariance);
+}
+
+// Information in a rotated frame measures only its own directions: a
+// measurement along (1, 1, 0)/√2 leaves the orthogonal horizontal direction
+// (1, −1, 0)/√2 where it was.
+TEST(InertialFilter, AVelocityUpdateInARotatedFrameLeavesTheOtherDirections) {
+  InertialFilter filter(MovingContext(), 0.5);
+  Feed(filter);
+  const Eigen::Vector3d u = Eigen::Vector3d(1, 1, 0).normalized(), w = Eigen::Vector3d(1, -1, 0).normalized();
+  const Eigen::Vector3d before = filter.Estimate().v_WB_W;
+  filter.ConditionOnVelocity(Eigen::Vector3d(2.0, 2.0, 0.0), 1e14 * u * u.transpose());
+  const Eigen::Vector3d after = filter.Estimate().v_WB_W;
+  EXPECT_NEAR(u.dot(after), u.dot(Eigen::Vector3d(2.0, 2.0, 0.0)), 1e-6);
+  EXPECT_NEAR(w.dot(after), w.dot(before), 1e-9);
 }
 
 }  // namespace

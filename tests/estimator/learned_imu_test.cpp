@@ -17,6 +17,7 @@
 #include <random>
 
 #include "gauntlet/core/error.h"
+#include "gauntlet/estimator/learned_inertial_engine.h"
 #include "gauntlet/estimator/learned_imu/imu_sequence.h"
 #include "gauntlet/estimator/learned_imu/inertial_network.h"
 #include "gauntlet/estimator/learned_imu/training.h"
@@ -348,6 +349,120 @@ TEST(SequenceFigures, PerfectVelocitiesRetraceThePathAndABiasedOneDriftsByItsErr
   EXPECT_NEAR(g.drift_pct, 10.0, 1e-7);
   EXPECT_NEAR(g.velocity_rmse_mps, 0.1, 1e-9);
   EXPECT_NEAR(MeanWindowVelocity({straight}).x(), 1.0, 1e-12);
+}
+
+// The fusion's learned engine: a small network saved to a file, the
+// engine's windows against the network run by hand on the same input.
+class LearnedEngineTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = std::filesystem::temp_directory_path() / "gauntlet_learned_engine_test.pt";
+    InertialNetwork(SmallConfig()).Save(path_);
+    context_.platform = "ugv";
+    context_.imu_rate_hz = 200.0;
+    params_.model = path_.string();
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+
+  std::filesystem::path path_;
+  EstimatorContext context_;
+  LearnedEngineParams params_;
+};
+
+// Samples of the ConstantTurn sequence as the IMU messages the fusion sees.
+ImuSample ImuOf(const SequenceSample& s) {
+  ImuSample m;
+  m.t = s.t;
+  m.w_I = s.w_I;
+  m.a_I = s.a_I;
+  return m;
+}
+
+TEST_F(LearnedEngineTest, AWindowEndsAtItsTwoHundredAndFirstSampleWithTheNetworksPrediction) {
+  const ImuSequence seq = ConstantTurn(2 * kWindowSamples + 1, Eigen::Vector3d(1.0, 0.0, 0.0), 0.2);
+  // Adapters on (B = 0): the engine's output is the base network's, bit
+  // for bit; the network is run by hand on the same input.
+  LearnedInertialEngine engine(params_, context_, "estimators.so.params");
+  InertialNetwork reference = InertialNetwork::Load(path_);
+  const std::vector<float> input = SequenceInput(seq);
+  const std::size_t n = seq.samples.size();
+  int windows = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const SequenceSample& s = seq.samples[j];
+    const Pose X_WB = MakePose(s.q_WB.toRotationMatrix(), s.p_WB);
+    const std::optional<LearnedWindow> w = engine.Add(ImuOf(s), X_WB, s.b_g_I, s.b_a_I);
+    if (j == 0 || j % kWindowSamples != 0) {
+      EXPECT_FALSE(w.has_value()) << "sample " << j;
+      continue;
+    }
+    ASSERT_TRUE(w.has_value()) << "sample " << j;
+    ++windows;
+    const std::size_t a = j - kWindowSamples;
+    EXPECT_EQ(w->t_a, seq.samples[a].t);
+    EXPECT_EQ(w->t_b, s.t);
+    EXPECT_TRUE(w->X_WB_a.translation().isApprox(seq.samples[a].p_WB, 0.0));
+    std::vector<float> window(static_cast<std::size_t>(kChannels) * kWindowSamples);
+    for (int c = 0; c < kChannels; ++c) {
+      for (int k = 0; k < kWindowSamples; ++k) {
+        window[static_cast<std::size_t>(c * kWindowSamples + k)] = input[static_cast<std::size_t>(c) * n + a + k];
+      }
+    }
+    const VelocityPrediction p = reference.Step(window.data(), 0);
+    EXPECT_EQ(w->v_B, p.v_B) << "window " << windows;
+    EXPECT_EQ(w->variance_B, Eigen::Vector3d(p.log_var.array().exp().matrix()));
+  }
+  EXPECT_EQ(windows, 2);
+}
+
+TEST_F(LearnedEngineTest, AdaptationStepsStartOnceEnoughWindowsAreLabelledAndOncePerWindow) {
+  params_.min_windows = 3;
+  params_.batch = 2;
+  params_.capacity = 4;
+  LearnedInertialEngine engine(params_, context_, "p");
+  const ImuSequence seq = ConstantTurn(5 * kWindowSamples + 1, Eigen::Vector3d(1.0, 0.0, 0.0), 0.0);
+  std::vector<bool> stepped;
+  for (const SequenceSample& s : seq.samples) {
+    if (engine.Add(ImuOf(s), MakePose(s.q_WB.toRotationMatrix(), s.p_WB), s.b_g_I, s.b_a_I)) {
+      const std::optional<double> loss = engine.Label(Eigen::Vector3d(1.0, 0.0, 0.0));
+      stepped.push_back(loss.has_value());
+      if (loss) {
+        EXPECT_TRUE(std::isfinite(*loss));
+      }
+      EXPECT_FALSE(engine.Label(Eigen::Vector3d(1.0, 0.0, 0.0)).has_value());  // once per window
+    }
+  }
+  EXPECT_EQ(stepped, (std::vector<bool>{false, false, true, true, true}));
+  EXPECT_EQ(engine.adaptation_steps(), 3);
+
+  params_.adapt = false;
+  LearnedInertialEngine frozen(params_, context_, "p");
+  for (const SequenceSample& s : seq.samples) {
+    if (frozen.Add(ImuOf(s), MakePose(s.q_WB.toRotationMatrix(), s.p_WB), s.b_g_I, s.b_a_I)) {
+      EXPECT_FALSE(frozen.Label(Eigen::Vector3d(1.0, 0.0, 0.0)).has_value());
+    }
+  }
+}
+
+TEST_F(LearnedEngineTest, RejectsAnImuNotAt200HzAndBadParametersByName) {
+  context_.imu_rate_hz = 100.0;
+  try {
+    LearnedInertialEngine engine(params_, context_, "estimators.so.params");
+    FAIL() << "a 100 Hz IMU was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("estimators.so.params.learned_inertial"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("100 Hz"), std::string::npos) << e.what();
+  }
+  context_.imu_rate_hz = 200.0;
+  params_.batch = 0;
+  EXPECT_THROW(LearnedInertialEngine(params_, context_, "p"), InputError);
+  params_.batch = 32;
+  context_.platform = "boat";
+  try {
+    LearnedInertialEngine engine(params_, context_, "estimators.so.params");
+    FAIL() << "a platform without a head was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("estimators.so.params.learned_head"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -57,6 +57,18 @@ TEST(EngineMetrics, TheWholeRunAndOtherEngines) {
   EXPECT_TRUE(std::isinf(none.at("engine_off_delay_s")));
 }
 
+// The learned inertial engine is the fallback: off until its first switch
+// on. On from 8 s to 13 s of a 20 s run.
+TEST(EngineMetrics, TheLearnedEngineStartsOff) {
+  const std::vector<EngineEvent> events = {Event(8.0, "learned_imu", true), Event(13.0, "learned_imu", false)};
+  const auto m = EngineMetrics(events, "learned_imu", 0, FromSeconds(20.0), {});
+  EXPECT_DOUBLE_EQ(m.at("engine_on_fraction"), 5.0 / 20.0);
+  const auto during = EngineMetrics(events, "learned_imu", 0, FromSeconds(20.0), {{FromSeconds(7.0), FromSeconds(12.0)}});
+  EXPECT_DOUBLE_EQ(during.at("engine_on_fraction"), 4.0 / 5.0);
+  EXPECT_DOUBLE_EQ(during.at("engine_on_delay_s"), 0.0);  // on at 12 s
+  EXPECT_DOUBLE_EQ(during.at("engine_off_delay_s"), 6.0);  // off at 13 s
+}
+
 TEST(EngineMetrics, SeveralIntervalsCountTogether) {
   // 10-20 and 30-40: on 10-15 and 30-35 of 20 s; the delays use 10-20.
   const auto m = Vision({{FromSeconds(10.0), FromSeconds(20.0)}, {FromSeconds(30.0), FromSeconds(40.0)}});

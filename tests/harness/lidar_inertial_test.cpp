@@ -58,7 +58,8 @@ estimators:
   - {name: so, type: super_odometry}
   - {name: so_off, type: super_odometry,
      params: {adaptive_feature_selection: false, adaptive_state_direction: false,
-              obscurant_filter: false, adaptive_scale: false, vision: false, engine_selection: false}}
+              obscurant_filter: false, adaptive_scale: false, vision: false, engine_selection: false,
+              learned_inertial: false}}
   - {name: lio, type: lio_no_adaptation}
   - {name: dr, type: imu_dead_reckoning}
 )";
@@ -118,6 +119,81 @@ TEST_F(LidarInertialRunTest, TracksTheOfficeWhereDeadReckoningDrifts) {
   EXPECT_LT(so, 0.05);
   EXPECT_LT(lio, 0.05);
   EXPECT_LT(so, dr / 2.0);
+}
+
+// The learned inertial engine through a 4 s LiDAR blackout (7-11 s) of
+// the office drive: its 1 s windows get no learned update while the LiDAR
+// is applied, full weight once the LiDAR is gone for a whole window, and
+// none again once a whole window has the LiDAR back (the engine selection
+// switches the LiDAR off in the blackout and on again 1 s after it ends);
+// the switch is an event each way, and the online adaptation labels windows
+// only while the LiDAR covers them.
+TEST(LearnedInertialFusion, CarriesTheEstimateThroughALidarBlackoutAndAdaptsOnlyOutsideIt) {
+  const std::string yaml = R"(
+gauntlet: 1
+name: learned_fusion_test
+seed: 3
+duration_s: 15
+world: office
+platform: ugv
+route: short_loop
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry, params: {learned_min_windows: 2}}
+degradations:
+  - {type: lidar_blackout, name: blackout, from_s: 7, to_s: 11}
+)";
+  const fs::path out = fs::temp_directory_path() / ("gauntlet_learned_fusion_test." + std::to_string(getpid()));
+  fs::remove_all(out);
+  RunOptions options;
+  options.out_dir = out.string();
+  const reports::RunReport report = RunScenario(ParseScenario(yaml, "learned.yaml", TheCatalog()), TheCatalog(), options);
+  fs::remove_all(out);
+  const reports::EstimatorSeedResult& so = report.estimators.front().seeds.front();
+  std::vector<std::pair<double, bool>> learned, lidar;
+  for (const EngineEvent& e : so.engine_events) {
+    (e.engine == "learned_imu" ? learned : lidar).push_back({ToSeconds(e.t), e.on});
+  }
+  // The LiDAR: off 3 s into the blackout, on 1 s after it.
+  ASSERT_EQ(lidar.size(), 2u);
+  EXPECT_NEAR(lidar[0].first, 10.0, 0.15);
+  EXPECT_NEAR(lidar[1].first, 12.0, 0.15);
+  const double lidar_back = lidar[1].first;
+  // The learned engine: on at the end of the first window inside the
+  // blackout (7-8 s), off at the end of the first window the LiDAR covered
+  // more than half of.
+  ASSERT_EQ(learned.size(), 2u);
+  EXPECT_TRUE(learned[0].second);
+  EXPECT_NEAR(learned[0].first, 8.0, 0.01);
+  EXPECT_FALSE(learned[1].second);
+  EXPECT_NEAR(learned[1].first, std::ceil(lidar_back + 0.5), 0.01);
+
+  const DiagnosticsTable& d = so.diagnostics;
+  const int weight = d.Column("learned_imu_weight_x"), steps = d.Column("learned_adaptation_steps");
+  ASSERT_GE(weight, 0);
+  double steps_after_7 = NAN, steps_at_12 = NAN;
+  for (std::size_t r = 0; r < d.t.size(); ++r) {
+    const double t = ToSeconds(d.t[r]);
+    const double w = d.rows[r][static_cast<std::size_t>(weight)];
+    // The latest window ended at the whole second before t.
+    if (t > 3.05 && t < 6.95) {
+      EXPECT_EQ(w, 0.0) << "t = " << t;
+    }
+    if (t > 9.05 && t < 11.95) {
+      EXPECT_EQ(w, 1.0) << "t = " << t;
+    }
+    if (t > std::ceil(lidar_back) + 1.05) {
+      EXPECT_EQ(w, 0.0) << "t = " << t;
+    }
+    if (std::abs(t - 7.5) < 0.051) steps_after_7 = d.rows[r][static_cast<std::size_t>(steps)];
+    if (std::abs(t - 11.95) < 0.051) steps_at_12 = d.rows[r][static_cast<std::size_t>(steps)];
+  }
+  // Windows 2-7 s are labelled (the first straddles the static start): with
+  // 2 needed, at least 4 steps by 7 s, and none in the blackout.
+  EXPECT_GE(steps_after_7, 4.0);
+  EXPECT_EQ(steps_at_12, steps_after_7);
 }
 
 TEST_F(LidarInertialRunTest, AdaptationSwitchedOffIsTheBaselineByteForByte) {

@@ -413,7 +413,7 @@ TEST(ScenarioLoaderTest, EngineAssertionsNameAnEngineOfAnEstimatorThatSelectsThe
   EXPECT_EQ(EngineErrorOf("  - {event: engine_of, engine: vision, estimator: so, within_s: 4, after: lights_out}\n"),
             "s.yaml:13:13: expect[0].event = engine_of: unknown event; valid: engine_off, engine_on");
   EXPECT_EQ(EngineErrorOf("  - {event: engine_off, engine: sonar, estimator: so, within_s: 4, after: lights_out}\n"),
-            "s.yaml:13:33: expect[0].engine = sonar: unknown engine; valid: lidar, vision");
+            "s.yaml:13:33: expect[0].engine = sonar: unknown engine; valid: lidar, vision, learned_imu");
   EXPECT_EQ(EngineErrorOf("  - {event: engine_off, engine: vision, estimator: so, within_s: 4, after: fog}\n"),
             "s.yaml:13:76: expect[0].after = fog: unknown event; valid: lights_out");
   EXPECT_EQ(EngineErrorOf("  - {event: engine_off, engine: vision, estimator: dr, within_s: 4, after: lights_out}\n"),

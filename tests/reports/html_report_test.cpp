@@ -83,6 +83,21 @@ TEST(HtmlReportTest, PlotsTheDirectionConfidenceOfEstimatorsThatReportIt) {
 
 // With per-axis engine weights: the trajectory coloured by the engines
 // carrying it, one line per carrier, and both engines' weights over time.
+// Periods the learned inertial engine carries (learned_on) are its own
+// class: in the sample, the last third, where the LiDAR and vision are off.
+TEST(HtmlReportTest, ColoursThePeriodsTheLearnedInertialEngineCarries) {
+  RunReport report = SampleReport(6.0);
+  DiagnosticsTable d = testing_support::SampleEngineDiagnostics(6.0);
+  d.columns.push_back("learned_on");
+  for (std::vector<double>& row : d.rows) row.push_back(row[0] == 0.0 ? 1.0 : 0.0);
+  report.estimators[0].seeds[0].diagnostics = d;
+  const std::string html = HtmlReportText(report);
+  const auto legend = [&html](const std::string& label) { return html.find(">" + label + "<title>") != std::string::npos; };
+  EXPECT_TRUE(legend("learned inertial"));
+  EXPECT_FALSE(legend("inertial"));
+  EXPECT_TRUE(legend("LiDAR"));
+}
+
 TEST(HtmlReportTest, ColoursTheTrajectoryByTheEnginesCarryingIt) {
   RunReport report = SampleReport(6.0);
   report.estimators[0].seeds[0].diagnostics = testing_support::SampleEngineDiagnostics(6.0);

@@ -5,6 +5,7 @@
 #include "gauntlet/sim/simulation.h"
 
 #include <cmath>
+#include <complex>
 #include <cstring>
 #include <fstream>
 #include <numbers>
@@ -43,15 +44,20 @@ NamedRoute WorldRoute(const std::string& world, const std::string& name) {
   return {};
 }
 
-// A platform on one of calibration_box's routes.
-SimulationConfig BoxConfig(const std::string& platform, const std::string& route_name) {
-  const NamedRoute route = WorldRoute("calibration_box", route_name);
+// A platform on one of a world's routes.
+SimulationConfig RouteConfig(const std::string& world, const std::string& platform, const std::string& route_name) {
+  const NamedRoute route = WorldRoute(world, route_name);
   SimulationConfig config;
-  config.world = "calibration_box";
+  config.world = world;
   config.platform = platform;
   config.route = route.points;
   config.route_closed = route.closed;
   return config;
+}
+
+// A platform on one of calibration_box's routes.
+SimulationConfig BoxConfig(const std::string& platform, const std::string& route_name) {
+  return RouteConfig("calibration_box", platform, route_name);
 }
 
 std::vector<SimSample> Record(const SimulationConfig& config, double seconds) {
@@ -369,13 +375,58 @@ namespace {
 // spring sag, 300 kg sprung over four 35 kN/m springs: 0.55 − 0.021 m.
 constexpr double kAtvSettledHeight = 0.55 - 300.0 * 9.81 / (4.0 * 35000.0);
 
+// The ugv's rolling vibration (sim/src/drivers.cpp): along the corridor at
+// the route's 1.5 m/s, the vertical specific force the IMU measures
+// (f_I + f_mount_I) carries a
+// sinusoid at the tread's lug frequency N v / (2π r) = 8 v / (0.2 π) Hz,
+// 19.1 Hz at 1.5 m/s, of amplitude k v = 0.5 v m/s² (the four wheels roll
+// in phase on a straight). The peak of the spectrum over 2 s of steady
+// driving is found by a fine DFT scan; 0.3 Hz covers a 2 % speed error, and
+// 10 % on the amplitude covers the wheels' small slip. Held at rest (the
+// calibration box's center_hold) there is none: the specific force stays
+// gravity's to 0.01 m/s².
+TEST(UgvTest, RollingVibrationIsAtTheLugFrequencyWithAnAmplitudeOfKTimesTheSpeed) {
+  const SimulationConfig config = RouteConfig("long_corridor", "ugv", "traverse");
+  const std::vector<SimSample> s = Record(config, 10.0);
+  std::vector<double> rest, moving, speeds;
+  for (const SimSample& x : Record(BoxConfig("ugv", "center_hold"), 2.0)) rest.push_back((x.f_I + x.f_mount_I).z());
+  for (const SimSample& x : s) {
+    const double t = ToSeconds(x.truth.t);
+    if (t >= 8.0) {
+      moving.push_back((x.f_I + x.f_mount_I).z());
+      speeds.push_back(x.truth.v_WB_W.norm());
+    }
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    double m = 0.0;
+    for (double x : v) m += x;
+    return m / static_cast<double>(v.size());
+  };
+  double rest_spread = 0.0;
+  for (double z : rest) rest_spread = std::max(rest_spread, std::abs(z - mean(rest)));
+  EXPECT_LT(rest_spread, 0.01);
+  const double v = mean(speeds);
+  ASSERT_NEAR(v, 1.5, 0.1);
+  const double dt = ToSeconds(s[1].truth.t - s[0].truth.t);
+  const double m = mean(moving);
+  double best_f = 0.0, best_amplitude = 0.0;
+  for (double f = 5.0; f <= 60.0; f += 0.02) {
+    std::complex<double> sum = 0.0;
+    for (std::size_t k = 0; k < moving.size(); ++k) {
+      sum += (moving[k] - m) * std::polar(1.0, -2.0 * std::numbers::pi * f * dt * static_cast<double>(k));
+    }
+    const double amplitude = 2.0 * std::abs(sum) / static_cast<double>(moving.size());
+    if (amplitude > best_amplitude) {
+      best_amplitude = amplitude;
+      best_f = f;
+    }
+  }
+  EXPECT_NEAR(best_f, 8.0 * v / (2.0 * std::numbers::pi * 0.1), 0.3);
+  EXPECT_NEAR(best_amplitude, 0.5 * v, 0.05 * v);
+}
+
 TEST(AtvTest, ReachesFifteenMetresPerSecondOnTheTrailAndHoldsTheLine) {
-  const NamedRoute route = WorldRoute("outdoor_trail", "trail");
-  SimulationConfig config;
-  config.world = "outdoor_trail";
-  config.platform = "atv";
-  config.route = route.points;
-  config.route_closed = route.closed;
+  const SimulationConfig config = RouteConfig("outdoor_trail", "atv", "trail");
   const std::vector<SimSample> s = Record(config, 30.0);
   double min_speed = 1e9, max_speed = 0.0, worst_lateral = 0.0, worst_height = 0.0;
   for (const SimSample& x : s) {
@@ -397,12 +448,7 @@ TEST(AtvTest, ReachesFifteenMetresPerSecondOnTheTrailAndHoldsTheLine) {
 }
 
 TEST(AtvTest, IsDeterministic) {
-  const NamedRoute route = WorldRoute("outdoor_trail", "trail");
-  SimulationConfig config;
-  config.world = "outdoor_trail";
-  config.platform = "atv";
-  config.route = route.points;
-  config.route_closed = route.closed;
+  const SimulationConfig config = RouteConfig("outdoor_trail", "atv", "trail");
   Simulation first(config), second(config);
   for (int k = 0; k < 3000; ++k) {
     const SimSample a = first.Step(), b = second.Step();

@@ -16,4 +16,4 @@ sensors:
 # The LiDAR-inertial odometry the shipped models were trained with: no
 # vision, no engine selection.
 estimators:
-  - {name: so, type: super_odometry, params: {vision: false, engine_selection: false}}
+  - {name: so, type: super_odometry, params: {vision: false, engine_selection: false, learned_inertial: false}}

@@ -66,6 +66,14 @@ class InertialFilter {
   // state's covariance takes the solution's.
   void ConditionOnPose(const Pose& X_WB, const Matrix6d& covariance);
 
+  // Conditions the state on a measurement z of the IMU's velocity at
+  // time() (world frame) with information Λ (3×3, positive semi-definite,
+  // 1/(m/s)²): a Kalman update of H = ∂v/∂δx on the directions Λ measures
+  // (its eigenvectors of positive eigenvalue; none of the others). Attitude,
+  // position and biases move through their covariance with the velocity.
+  // Does nothing when Λ is zero.
+  void ConditionOnVelocity(const Eigen::Vector3d& v_WI_W, const Eigen::Matrix3d& information);
+
   // Widens the pose covariance of the propagated state by σ_p² on each
   // position axis and σ_r² on each attitude axis, until set again (0, 0
   // removes it): a caller's model of drift the state does not carry, such

@@ -46,13 +46,34 @@
 // the previous one); its contribution, the weight on the axis it helps most,
 // feeds its switch. An engine switched off keeps running but its
 // measurements are not applied, until its would-be contribution recovers.
-// With both off the IMU carries the estimate. Without a camera the LiDAR's
-// weight is 1 wherever it registers.
+// Without a camera the LiDAR's weight is 1 wherever it registers.
+//
+// The learned inertial engine (learned_inertial_engine.h), super_odometry's
+// fourth level: at each 1 s window's end its mean body velocity v̂ enters as
+// a velocity measurement of the state (InertialFilter::ConditionOnVelocity)
+// weighted by its covariance and, per body axis, by the share of the window
+// the exteroceptive engines left uncovered: β_i = 1 − ē_i, with ē_i the
+// time-weighted coverage of axis i by applied LiDAR or visual updates. Each
+// applied update covers every axis: a registration already holds the
+// inertial prior on the axes the adaptive state direction flags, and the
+// network is no better there (a wheeled robot's IMU does not show a constant
+// speed; in the long corridor at 3 m/s, outside the training speeds, its
+// velocity on the weak axis drifted 64 % where the LiDAR-inertial prior
+// drifts 4.6 %). So the blend is soft on the way in and out of an outage, a
+// window the LiDAR or vision covered whole gets no learned update at all,
+// and with LiDAR and vision both gone the learned engine carries the
+// estimate. A window covered on every axis (ē_i ≥ learned_label_coverage)
+// labels the online LoRA adaptation: the fusion's displacement over it in
+// the body frame of its start. The mean velocity over [t_a, t_b] becomes the
+// IMU's velocity at t_b with the window's preintegration (Forster):
+//   v_b = v̄_I + ½ g T + R_WI(t_a) (Δv − Δp / T),
+//   v̄_I = R_WB(t_a) v̂ + (R_WB(t_b) − R_WB(t_a)) p_BI / T.
 //
 // Frames: W world, B body, I IMU, S LiDAR (core/frames.h); poses X_WB.
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,6 +87,7 @@
 #include "gauntlet/estimator/imu_preintegration.h"
 #include "gauntlet/estimator/inertial_filter.h"
 #include "gauntlet/estimator/lidar_observability.h"
+#include "gauntlet/estimator/learned_inertial_engine.h"
 #include "gauntlet/estimator/lidar_preprocess.h"
 #include "gauntlet/estimator/scan_registration.h"
 #include "gauntlet/estimator/visual_tracker.h"
@@ -128,6 +150,12 @@ struct LioParams {
   // metre below (InertialFilter::SetPoseInflation); 0 disables it.
   double reacquire_drift_fraction = 0.0;
   double reacquire_rotation_rad_per_m = 0.0;
+  // The learned inertial engine (super_odometry only).
+  bool learned_inertial = false;
+  LearnedEngineParams learned;
+  // A window whose exteroceptive coverage is at least this on every
+  // translation axis labels the online adaptation.
+  double learned_label_coverage = 0.99;
 };
 
 // The three estimator types built on this class.
@@ -151,6 +179,7 @@ class LidarInertialOdometry final : public Estimator {
   // Throws InputError if the context has no LiDAR, or not the named one, or
   // a parameter fails its Validate().
   LidarInertialOdometry(std::string name, const LioParams& params, const EstimatorContext& context);
+  ~LidarInertialOdometry() override;
 
   std::string_view name() const override { return name_; }
   void AddImu(const ImuSample& sample) override;
@@ -174,6 +203,17 @@ class LidarInertialOdometry final : public Estimator {
   // observability analysis.
   Correspondences Associate(const Pose& X_WB, double radius_m,
                             std::vector<PlaneCorrespondence>* planes) const;
+  // The learned engine at an IMU sample: feeds it, and at a window's end
+  // labels it, blends its velocity into the state and switches its event.
+  void RunLearned(const ImuSample& sample);
+  // Each source's coverage of the body translation axes over [t_a, t_b]
+  // (header): spans of (t0, t1] with the per-axis coverage.
+  struct CoverageSpan {
+    Timestamp t0 = 0, t1 = 0;
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  };
+  static Eigen::Vector3d Coverage(const std::deque<CoverageSpan>& spans, Timestamp t_a, Timestamp t_b);
+  static void AddSpan(std::deque<CoverageSpan>& spans, Timestamp t, Timestamp period, const Eigen::Vector3d& e);
 
   std::string name_;
   LioParams params_;
@@ -196,10 +236,24 @@ class LidarInertialOdometry final : public Estimator {
   int vision_frames_ = 0;
   int vision_applied_ = 0;
   // Distance driven since the LiDAR was last applied over scan periods in
-  // which vision was (re-acquisition), m; the position at the last scan.
+  // which vision was (re-acquisition), m; the position at the last scan
+  // (none before the first).
   double vision_carried_m_ = 0.0;
-  Eigen::Vector3d last_scan_position_ = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> last_scan_position_;
   int vision_inliers_ = 0;
+
+  // The learned engine, its window's preintegration (biases at the window's
+  // start), the exteroceptive coverage and the latest window's blend.
+  std::unique_ptr<LearnedInertialEngine> learned_;
+  std::optional<ImuPreintegration> learned_window_;
+  ImuSample learned_last_;
+  std::deque<CoverageSpan> lidar_coverage_;
+  std::deque<CoverageSpan> vision_coverage_;
+  Eigen::Vector3d learned_weight_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d learned_v_B_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d learned_sigma_B_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double learned_loss_ = std::numeric_limits<double>::quiet_NaN();
+  bool learned_on_ = false;
 
   // The maps' frame O: the start position, z up, x along the start heading.
   Pose X_WO_ = Pose::Identity();

@@ -29,7 +29,7 @@ struct Assertion {
   Window window;
   Stat stat = Stat::kMedian;
   std::string max_ratio_to;        // other estimator: bound value/other's value
-  std::string engine;              // an engine metric's engine ("lidar", "vision")
+  std::string engine;              // an engine metric's engine ("lidar", "vision", "learned_imu")
   // kPassRate: the fraction of seeds whose value meets max/min must be >= min_rate.
   double min_rate = 1.0;
   SourceLocation where;            // where it was written

@@ -34,6 +34,10 @@ struct SimSample {
   GroundTruthState truth;
   Eigen::Vector3d w_WI_I = Eigen::Vector3d::Zero();  // true angular rate of the IMU, rad/s
   Eigen::Vector3d f_I = Eigen::Vector3d::Zero();     // true specific force a - g at the IMU, m/s²
+  // What the IMU's mount adds to f_I and the rigid-body motion does not
+  // hold (a wheeled platform's rolling vibration, sim/src/drivers.cpp),
+  // m/s², IMU frame; the IMU measures f_I + f_mount_I.
+  Eigen::Vector3d f_mount_I = Eigen::Vector3d::Zero();
 };
 
 class Simulation {
