@@ -10,6 +10,8 @@
 //  - a saved network loads back to the same outputs.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -356,7 +358,10 @@ TEST(SequenceFigures, PerfectVelocitiesRetraceThePathAndABiasedOneDriftsByItsErr
 class LearnedEngineTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    path_ = std::filesystem::temp_directory_path() / "gauntlet_learned_engine_test.pt";
+    // One file per test process: ctest runs the tests in parallel.
+    path_ = std::filesystem::temp_directory_path() /
+            ("gauntlet_learned_engine_test." + std::to_string(::getpid()) + "." +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".pt");
     InertialNetwork(SmallConfig()).Save(path_);
     context_.platform = "ugv";
     context_.imu_rate_hz = 200.0;
