@@ -36,6 +36,22 @@ void BodyFrameInput(const SequenceSample& s, const Eigen::Matrix3d& R_BI, float*
   }
 }
 
+void WriteWindowColumn(const Eigen::Vector3d& w_I, const Eigen::Vector3d& a_I, const Eigen::Quaterniond& q_WB_est,
+                       const Eigen::Vector3d& b_g_I, const Eigen::Vector3d& b_a_I, const Eigen::Matrix3d& R_BI,
+                       int column, float* window) {
+  SequenceSample s;
+  s.w_I = w_I;
+  s.a_I = a_I;
+  s.q_WB_est = q_WB_est;
+  s.b_g_I = b_g_I;
+  s.b_a_I = b_a_I;
+  float in[kChannels];
+  BodyFrameInput(s, R_BI, in);
+  for (int c = 0; c < kChannels; ++c) {
+    window[static_cast<std::size_t>(c) * kWindowSamples + static_cast<std::size_t>(column)] = in[c];
+  }
+}
+
 std::vector<float> SequenceInput(const ImuSequence& sequence) {
   const std::size_t n = sequence.samples.size();
   std::vector<float> out(static_cast<std::size_t>(kChannels) * n);

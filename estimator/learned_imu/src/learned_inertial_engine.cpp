@@ -88,17 +88,8 @@ std::optional<LearnedWindow> LearnedInertialEngine::Add(const ImuSample& sample,
     t_a_ = sample.t;
     X_WB_a_ = X_WB;
   }
-  li::SequenceSample s;
-  s.w_I = sample.w_I;
-  s.a_I = sample.a_I;
-  s.q_WB_est = Eigen::Quaterniond(X_WB.linear());
-  s.b_g_I = b_g_I;
-  s.b_a_I = b_a_I;
-  float in[li::kChannels];
-  li::BodyFrameInput(s, R_BI_, in);
-  for (int c = 0; c < li::kChannels; ++c) {
-    window_[static_cast<std::size_t>(c) * li::kWindowSamples + static_cast<std::size_t>(filled_)] = in[c];
-  }
+  li::WriteWindowColumn(sample.w_I, sample.a_I, Eigen::Quaterniond(X_WB.linear()), b_g_I, b_a_I, R_BI_, filled_,
+                        window_.data());
   ++filled_;
   return out;
 }

@@ -106,16 +106,8 @@ void LearnedInertialOdometry::AddImu(const ImuSample& sample) {
     }
   }
   if (filled_ == li::kWindowSamples) CompleteWindow(sample);
-  li::SequenceSample s;
-  s.w_I = sample.w_I;
-  s.a_I = sample.a_I;
-  s.q_WB_est = Eigen::Quaterniond(R_WB_);
-  s.b_g_I = b_g_;
-  float in[li::kChannels];
-  li::BodyFrameInput(s, R_BI, in);
-  for (int c = 0; c < li::kChannels; ++c) {
-    window_[static_cast<std::size_t>(c) * li::kWindowSamples + static_cast<std::size_t>(filled_)] = in[c];
-  }
+  li::WriteWindowColumn(sample.w_I, sample.a_I, Eigen::Quaterniond(R_WB_), b_g_, Eigen::Vector3d::Zero(), R_BI,
+                        filled_, window_.data());
   ++filled_;
 }
 

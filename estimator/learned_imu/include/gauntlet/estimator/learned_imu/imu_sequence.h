@@ -62,6 +62,13 @@ struct ImuSequence {
 // against the rotor drag. Writes kChannels values.
 void BodyFrameInput(const SequenceSample& s, const Eigen::Matrix3d& R_BI, float* out);
 
+// BodyFrameInput of one IMU sample (w_I, a_I) with the estimator's attitude
+// and biases, written as sample `column` of a channel-major window
+// (kChannels rows of kWindowSamples floats), as the estimators stream it.
+void WriteWindowColumn(const Eigen::Vector3d& w_I, const Eigen::Vector3d& a_I, const Eigen::Quaterniond& q_WB_est,
+                       const Eigen::Vector3d& b_g_I, const Eigen::Vector3d& b_a_I, const Eigen::Matrix3d& R_BI,
+                       int column, float* window);
+
 // The network input of a whole sequence, channel-major: kChannels rows of
 // samples.size() floats (row c is channel c over time).
 std::vector<float> SequenceInput(const ImuSequence& sequence);
