@@ -5,7 +5,8 @@
 // byte for byte; a replay of the recorded run gives the live estimate and
 // diagnostics; the per-scan diagnostics file has one row per delivered scan;
 // the obscurant filter, scored with the ground-truth labels, removes the
-// smoke and keeps the walls; the corridor's confidences do not depend on
+// smoke and keeps the walls; the re-acquisition distance follows the path
+// that vision carried alone; the corridor's confidences do not depend on
 // where the world is placed; and the scenario loader rejects a LiDAR
 // estimator without a LiDAR.
 #include <unistd.h>
@@ -194,6 +195,92 @@ degradations:
   // 2 needed, at least 4 steps by 7 s, and none in the blackout.
   EXPECT_GE(steps_after_7, 4.0);
   EXPECT_EQ(steps_at_12, steps_after_7);
+}
+
+// Re-acquisition after vision carried the pose (estimator/src/
+// lidar_inertial_odometry.cpp): through a 4 s LiDAR blackout (7-11 s) of
+// the textured office with a stereo pair, the distance that widens the
+// LiDAR's prior on its return is 0 while the LiDAR is applied, grows with
+// the path driven since the LiDAR's last update while vision alone carries
+// the pose, and is 0 again from the first LiDAR update after the blackout.
+// The expectation is the true path length since that update: vision's drift
+// over the few metres of the blackout (≤ 3 % of the distance,
+// docs/visual-odometry.md) and the scan-to-scan chords of a 1 m/s drive
+// (≤ 0.1 % on the office's bends) stay within 5 % + 5 cm of it.
+TEST(ReacquisitionTest, DistanceCarriedByVisionFollowsThePathAndResetsWithTheLidar) {
+  const std::string yaml = R"(
+gauntlet: 1
+name: reacquisition_test
+seed: 3
+duration_s: 15
+world: office
+platform: ugv
+route: short_loop
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+  camera: {preset: stereo_640x480, rate_hz: 10}
+estimators:
+  - {name: so, type: super_odometry, params: {learned_inertial: false}}
+degradations:
+  - {type: lidar_blackout, name: blackout, from_s: 7, to_s: 11}
+)";
+  const fs::path out = fs::temp_directory_path() / ("gauntlet_reacquisition_test." + std::to_string(getpid()));
+  fs::remove_all(out);
+  RunOptions options;
+  options.out_dir = out.string();
+  const reports::RunReport report = RunScenario(ParseScenario(yaml, "reacquisition.yaml", TheCatalog()), TheCatalog(), options);
+  fs::remove_all(out);
+  const reports::EstimatorSeedResult& so = report.estimators.front().seeds.front();
+  const GroundTruthTrajectory& truth = report.truth.front();
+  // The true path length from time a to time b (IMU-rate truth).
+  const auto path_length = [&](double a, double b) {
+    double s = 0.0;
+    for (std::size_t k = 1; k < truth.size(); ++k) {
+      const double t = ToSeconds(truth[k].t);
+      if (t > a && t <= b) s += (truth[k].X_WB.translation() - truth[k - 1].X_WB.translation()).norm();
+    }
+    return s;
+  };
+  const DiagnosticsTable& d = so.diagnostics;
+  const int carried = d.Column("reacquire_distance_m"), reg = d.Column("registration"),
+            lidar_on = d.Column("lidar_on"), vision = d.Column("vision_applied");
+  ASSERT_GE(carried, 0);
+  ASSERT_GE(reg, 0);
+  ASSERT_GE(lidar_on, 0);
+  ASSERT_GE(vision, 0);
+  const auto at = [&](std::size_t r, int c) { return d.rows[r][static_cast<std::size_t>(c)]; };
+  double expected = 0.0, peak = 0.0;
+  std::size_t carried_rows = 0;
+  bool back = false;
+  for (std::size_t r = 1; r < d.t.size(); ++r) {
+    const double t = ToSeconds(d.t[r]);
+    // The LiDAR is applied to a scan when it registers and the engine
+    // selection had the LiDAR on as the scan came (its switch follows the
+    // scan before).
+    const bool lidar_applied = at(r, reg) == 0.0 && at(r - 1, lidar_on) == 1.0;
+    if (t < 7.05 || back) {
+      // Before the blackout (the scan ending at 7 s still holds the
+      // LiDAR's returns), or after the LiDAR is back.
+      EXPECT_EQ(at(r, carried), 0.0) << "t = " << t;
+    } else if (lidar_applied) {
+      // The LiDAR's first update after the blackout: the distance was
+      // used for its prior and is reset.
+      back = true;
+      EXPECT_EQ(at(r, carried), 0.0) << "t = " << t;
+    } else {
+      // Vision carried this scan period when it applied a frame in it.
+      if (at(r, vision) > 0.0) expected += path_length(ToSeconds(d.t[r - 1]), t);
+      EXPECT_NEAR(at(r, carried), expected, 0.05 * expected + 0.05) << "t = " << t;
+      peak = std::max(peak, at(r, carried));
+      ++carried_rows;
+    }
+  }
+  EXPECT_TRUE(back);
+  // The blackout and the engine selection's 1 s before the LiDAR is on
+  // again: about 5 s of scans, several metres of the route.
+  EXPECT_GE(carried_rows, 40u);
+  EXPECT_GT(peak, 2.0);
 }
 
 TEST_F(LidarInertialRunTest, AdaptationSwitchedOffIsTheBaselineByteForByte) {

@@ -1,12 +1,14 @@
 gauntlet: 1
-name: atv_trail_adapt
+name: atv_trail_test
 description: >
-  Learned inertial odometry data of the unseen domain (train): the atv on the
-  outdoor trail at up to 15 m/s, adapt on line: the first 60 s of the trail. Never in the
+  Learned inertial odometry data of the unseen domain (test): the atv on the
+  outdoor trail, held out: one lap of the 1.8 km stadium trail at 15 m/s
+  (long straights and 100 m bends), another route and another IMU seed than
+  the adaptation data. Never in the
   training dataset; the LiDAR-inertial odometry supplies attitude and biases.
-seed: 1
+seed: 2
 seeds: 1
-duration_s: 60
+duration_s: 130
 world: outdoor_trail
 platform: atv
 route: trail
