@@ -56,13 +56,12 @@
 // time-weighted coverage of axis i by applied LiDAR or visual updates. Each
 // applied update covers every axis: a registration already holds the
 // inertial prior on the axes the adaptive state direction flags, and the
-// network is no better there (a wheeled robot's IMU does not show a constant
-// speed; in the long corridor at 3 m/s, outside the training speeds, its
-// velocity on the weak axis drifted 64 % where the LiDAR-inertial prior
-// drifts 4.6 %). So the blend is soft on the way in and out of an outage, a
-// window the LiDAR or vision covered whole gets no learned update at all,
-// and with LiDAR and vision both gone the learned engine carries the
-// estimate. A window covered on every axis (ē_i ≥ learned_label_coverage)
+// network is no better there (in the long corridor at 3 m/s, outside the
+// training speeds, its velocity on the weak axis drifted 47-49 % where the
+// LiDAR-inertial prior drifts 9 %). So the blend is soft on the way in and
+// out of an outage, a window the LiDAR or vision covered whole gets no
+// learned update at all, and with LiDAR and vision both gone the learned
+// engine carries the estimate. A window covered on every axis (ē_i ≥ learned_label_coverage)
 // labels the online LoRA adaptation: the fusion's displacement over it in
 // the body frame of its start. The mean velocity over [t_a, t_b] becomes the
 // IMU's velocity at t_b with the window's preintegration (Forster):
