@@ -7,12 +7,7 @@
 namespace gauntlet {
 namespace {
 
-std::uint64_t SplitMix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+using rng_detail::SplitMix64;
 
 std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
@@ -64,25 +59,14 @@ double RandomStream::Normal() {
   return r * std::cos(phi);
 }
 
-CounterRandom::CounterRandom(std::uint64_t seed, std::string_view sensor, std::string_view stream) {
+CounterRandom::CounterRandom(std::uint64_t seed, std::string_view sensor, std::string_view stream)
+    : table_(rng_detail::NormalTable()) {
   std::uint64_t x = seed ^ Rotl(HashName(sensor), 17) ^ Rotl(HashName(stream), 41);
   key_ = SplitMix64(x);
 }
 
-std::uint64_t CounterRandom::U64(std::uint64_t i) const {
-  std::uint64_t x = key_ + i * 0x9E3779B97F4A7C15ULL;
-  return SplitMix64(x);
-}
+namespace rng_detail {
 
-double CounterRandom::Uniform(std::uint64_t i) const {
-  return static_cast<double>(U64(i) >> 11) * 0x1.0p-53;
-}
-
-double CounterRandom::Normal(std::uint64_t i) const { return NormalPair(i).first; }
-
-namespace {
-
-// Φ⁻¹(p) by Acklam's rational approximation (relative error < 1.2e-9).
 double AcklamInverseNormalCdf(double p) {
   constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
                           1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
@@ -105,40 +89,17 @@ double AcklamInverseNormalCdf(double p) {
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
 }
 
-// Φ⁻¹ tabulated on 1024 equal cells of (0, 1) for the hot loop (8 KiB: it
-// stays in L1 next to the ray data): linear interpolation between nodes is
-// within 2e-4 of Acklam's value for p in [1/64, 63/64] (|f''| <= 1400 there,
-// cell 9.8e-4: f'' h² / 8 < 1.7e-4, in units of σ); beyond, where Φ⁻¹
-// bends fast, Acklam's formula itself (3 % of draws).
-constexpr int kNormalCells = 1024;
-const std::array<double, kNormalCells + 1>& NormalTable() {
+// The nodes of the inverse CDF's table (8 KiB: it stays in L1 next to the
+// ray or pixel data), built once.
+const double* NormalTable() {
   static const std::array<double, kNormalCells + 1> table = [] {
     std::array<double, kNormalCells + 1> t{};
     for (int k = 1; k < kNormalCells; ++k) t[static_cast<std::size_t>(k)] = AcklamInverseNormalCdf(static_cast<double>(k) / kNormalCells);
     return t;  // the end nodes are never read
   }();
-  return table;
+  return table.data();
 }
 
-double InverseNormalCdf(double p) {
-  constexpr double lo = 1.0 / 64.0, hi = 63.0 / 64.0;
-  if (p < lo || p > hi) return AcklamInverseNormalCdf(p);
-  const double x = p * kNormalCells;
-  const auto k = static_cast<std::size_t>(x);
-  const double f = x - static_cast<double>(k);
-  const auto& t = NormalTable();
-  return t[k] + f * (t[k + 1] - t[k]);
-}
-
-}  // namespace
-
-// Both deviates from one 64-bit value: its halves as uniforms in (0, 1)
-// (midpoints of 2^32 cells, so tails reach 6.2σ), each through Φ⁻¹.
-CounterRandom::Pair CounterRandom::NormalPair(std::uint64_t i) const {
-  const std::uint64_t bits = U64(i);
-  const double u1 = (static_cast<double>(bits >> 32) + 0.5) * 0x1.0p-32;
-  const double u2 = (static_cast<double>(bits & 0xFFFFFFFFULL) + 0.5) * 0x1.0p-32;
-  return {InverseNormalCdf(u1), InverseNormalCdf(u2)};
-}
+}  // namespace rng_detail
 
 }  // namespace gauntlet

@@ -5,6 +5,7 @@
 // library's distribution implementations.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 
@@ -49,7 +50,7 @@ class CounterRandom {
   // of U64(i) as uniforms, each through the inverse normal CDF (Acklam's
   // approximation, relative error < 1.2e-9, tabulated to within 2e-4 σ
   // for the central 97 %), for hot loops that need two per item at the cost of
-  // one hash.
+  // one hash. Inline: a ray's or a pixel's noise is drawn in the hot loop.
   struct Pair {
     double first;
     double second;
@@ -57,8 +58,62 @@ class CounterRandom {
   Pair NormalPair(std::uint64_t i) const;
 
  private:
+  double InverseNormalCdf(double p) const;
+
   std::uint64_t key_;
+  const double* table_;  // rng_detail::NormalTable()
 };
+
+namespace rng_detail {
+
+// Φ⁻¹ on kNormalCells equal cells of (0, 1): the node values, kNormalCells
+// + 1 of them (the end nodes are never read).
+inline constexpr int kNormalCells = 1024;
+const double* NormalTable();
+// Φ⁻¹(p) by Acklam's rational approximation (relative error < 1.2e-9).
+double AcklamInverseNormalCdf(double p);
+
+inline std::uint64_t SplitMix64(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace rng_detail
+
+inline std::uint64_t CounterRandom::U64(std::uint64_t i) const {
+  std::uint64_t x = key_ + i * 0x9E3779B97F4A7C15ULL;
+  return rng_detail::SplitMix64(x);
+}
+
+inline double CounterRandom::Uniform(std::uint64_t i) const {
+  return static_cast<double>(U64(i) >> 11) * 0x1.0p-53;
+}
+
+// The table for p in [1/64, 63/64]: linear interpolation between nodes is
+// within 2e-4 of Acklam's value there (|f''| <= 1400, cell 9.8e-4: f'' h² / 8
+// < 1.7e-4, in units of σ); beyond, where Φ⁻¹ bends fast, Acklam's formula
+// itself (3 % of draws).
+inline double CounterRandom::InverseNormalCdf(double p) const {
+  constexpr double lo = 1.0 / 64.0, hi = 63.0 / 64.0;
+  if (p < lo || p > hi) [[unlikely]] return rng_detail::AcklamInverseNormalCdf(p);
+  const double x = p * rng_detail::kNormalCells;
+  const auto k = static_cast<std::size_t>(x);
+  const double f = x - static_cast<double>(k);
+  return table_[k] + f * (table_[k + 1] - table_[k]);
+}
+
+// Both deviates from one 64-bit value: its halves as uniforms in (0, 1)
+// (midpoints of 2^32 cells, so tails reach 6.2σ), each through Φ⁻¹.
+inline CounterRandom::Pair CounterRandom::NormalPair(std::uint64_t i) const {
+  const std::uint64_t bits = U64(i);
+  const double u1 = (static_cast<double>(bits >> 32) + 0.5) * 0x1.0p-32;
+  const double u2 = (static_cast<double>(bits & 0xFFFFFFFFULL) + 0.5) * 0x1.0p-32;
+  return {InverseNormalCdf(u1), InverseNormalCdf(u2)};
+}
+
+inline double CounterRandom::Normal(std::uint64_t i) const { return NormalPair(i).first; }
 
 // 64-bit FNV-1a hash of a string, used to key streams by name.
 std::uint64_t HashName(std::string_view text);
