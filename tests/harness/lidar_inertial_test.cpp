@@ -203,8 +203,9 @@ degradations:
 // LiDAR's prior on its return is 0 while the LiDAR is applied, grows with
 // the path driven since the LiDAR's last update while vision alone carries
 // the pose, and is 0 again from the first LiDAR update after the blackout.
-// The expectation is the true path length since that update: vision's drift
-// over the few metres of the blackout (≤ 3 % of the distance,
+// The expectation is the true path length over the scan periods since that
+// update in which vision applied a frame: vision's drift over the few
+// metres of the blackout (≤ 3 % of the distance,
 // docs/visual-odometry.md) and the scan-to-scan chords of a 1 m/s drive
 // (≤ 0.1 % on the office's bends) stay within 5 % + 5 cm of it.
 TEST(ReacquisitionTest, DistanceCarriedByVisionFollowsThePathAndResetsWithTheLidar) {
