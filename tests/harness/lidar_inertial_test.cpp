@@ -122,6 +122,18 @@ TEST_F(LidarInertialRunTest, TracksTheOfficeWhereDeadReckoningDrifts) {
   EXPECT_LT(so, dr / 2.0);
 }
 
+// Runs a scenario given as text, its outputs in a temporary folder that
+// goes afterwards; `tag` names the folder (one per test and process).
+reports::RunReport RunInline(const std::string& yaml, const std::string& tag) {
+  const fs::path out = fs::temp_directory_path() / ("gauntlet_" + tag + "_test." + std::to_string(getpid()));
+  fs::remove_all(out);
+  RunOptions options;
+  options.out_dir = out.string();
+  reports::RunReport report = RunScenario(ParseScenario(yaml, tag + ".yaml", TheCatalog()), TheCatalog(), options);
+  fs::remove_all(out);
+  return report;
+}
+
 // The learned inertial engine through a 4 s LiDAR blackout (7-11 s) of
 // the office drive: its 1 s windows get no learned update while the LiDAR
 // is applied, full weight once the LiDAR is gone for a whole window, and
@@ -146,12 +158,7 @@ estimators:
 degradations:
   - {type: lidar_blackout, name: blackout, from_s: 7, to_s: 11}
 )";
-  const fs::path out = fs::temp_directory_path() / ("gauntlet_learned_fusion_test." + std::to_string(getpid()));
-  fs::remove_all(out);
-  RunOptions options;
-  options.out_dir = out.string();
-  const reports::RunReport report = RunScenario(ParseScenario(yaml, "learned.yaml", TheCatalog()), TheCatalog(), options);
-  fs::remove_all(out);
+  const reports::RunReport report = RunInline(yaml, "learned_fusion");
   const reports::EstimatorSeedResult& so = report.estimators.front().seeds.front();
   std::vector<std::pair<double, bool>> learned, lidar;
   for (const EngineEvent& e : so.engine_events) {
@@ -226,12 +233,7 @@ estimators:
 degradations:
   - {type: lidar_blackout, name: blackout, from_s: 7, to_s: 11}
 )";
-  const fs::path out = fs::temp_directory_path() / ("gauntlet_reacquisition_test." + std::to_string(getpid()));
-  fs::remove_all(out);
-  RunOptions options;
-  options.out_dir = out.string();
-  const reports::RunReport report = RunScenario(ParseScenario(yaml, "reacquisition.yaml", TheCatalog()), TheCatalog(), options);
-  fs::remove_all(out);
+  const reports::RunReport report = RunInline(yaml, "reacquisition");
   const reports::EstimatorSeedResult& so = report.estimators.front().seeds.front();
   const GroundTruthTrajectory& truth = report.truth.front();
   // The true path length from time a to time b (IMU-rate truth).
