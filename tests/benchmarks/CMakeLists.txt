@@ -18,7 +18,8 @@
 #   bench_imu             ImuModel::Measure per sample
 #   bench_metrics         eval::ComputeMetrics and eval::AllanDeviation
 #   bench_dead_reckoning  ImuDeadReckoning::AddImu + Estimate per sample
-#   bench_lidar           the LiDAR model: OS1-64 scans in office and tunnel, clear and smoky, 1 and 2 threads
+#   bench_lidar           the LiDAR model: OS1-64 scans in office and tunnel, clear and smoky, 1 and 2 threads,
+#                         and raw Embree on the same scene and rays
 #   bench_lidar_raw       Embree RayScene of a 64 x 1024 scan vs raw rtcIntersect16 and mj_ray
 #   bench_lidar_medium_return  MediumReturnModel::Evaluate per ray (table and running sums), MediumState::Segments
 #   bench_camera          camera frames per second: mono and stereo 640 x 480, still, blurred, in fog; render; image metrics
@@ -67,7 +68,9 @@ if(TARGET gauntlet_sensors_lidar)
   target_include_directories(bench_lidar_raw PRIVATE ${CMAKE_SOURCE_DIR}/sensors/lidar/src)
 endif()
 if(TARGET gauntlet_sensors_lidar)
-  gauntlet_benchmark(bench_lidar SOURCES lidar_benchmark.cpp LIBS gauntlet_sensors_lidar gauntlet_sim)
+  gauntlet_benchmark(bench_lidar SOURCES lidar_benchmark.cpp
+                     LIBS gauntlet_sensors_lidar gauntlet_sim mujoco::mujoco embree TBB::tbb)
+  target_include_directories(bench_lidar PRIVATE ${CMAKE_SOURCE_DIR}/sensors/lidar/src)
 endif()
 if(TARGET gauntlet_sensors_lidar)
   gauntlet_benchmark(bench_lidar_medium_return SOURCES lidar_medium_return_benchmark.cpp

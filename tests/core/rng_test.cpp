@@ -206,5 +206,31 @@ TEST(CounterRandomTest, MomentsOverConsecutiveIndices) {
   EXPECT_LT(std::abs(Correlation(head, tail)), 4.0 / std::sqrt(kN));
 }
 
+// The tabulated Φ⁻¹ against Acklam's formula, draw by draw, over 4 million
+// draws: within the table's interpolation bound in the centre, 2e-4 σ
+// (f'' h² / 8 < 1.7e-4; rng.h), and the formula itself in the tails (3.1 %
+// of the draws, beyond 1/64 and 63/64).
+TEST(CounterRandomTest, TabulatedInverseCdfFollowsAcklam) {
+  const CounterRandom r(11, "camera0", "pixel");
+  double worst_centre = 0.0, worst_tail = 0.0;
+  int in_tail = 0;
+  for (std::uint64_t i = 0; i < 2'000'000; ++i) {
+    const std::uint64_t bits = r.U64(i);
+    const CounterRandom::Pair pair = r.NormalPair(i);
+    const std::pair<std::uint64_t, double> halves[] = {{bits >> 32, pair.first}, {bits & 0xFFFFFFFFULL, pair.second}};
+    for (const auto& [half, z] : halves) {
+      const double p = (static_cast<double>(half) + 0.5) * 0x1.0p-32;
+      const double error = std::abs(z - rng_detail::AcklamInverseNormalCdf(p));
+      const bool tail = p < 1.0 / 64.0 || p > 63.0 / 64.0;
+      in_tail += tail;
+      (tail ? worst_tail : worst_centre) = std::max(tail ? worst_tail : worst_centre, error);
+    }
+  }
+  EXPECT_LT(worst_centre, 2e-4);
+  EXPECT_EQ(worst_tail, 0.0);
+  // P(p in a tail) = 2/64 (binomial, 4σ): the tail branch is exercised.
+  EXPECT_NEAR(in_tail / 4e6, 2.0 / 64.0, 4.0 * std::sqrt(2.0 / 64.0 / 4e6));
+}
+
 }  // namespace
 }  // namespace gauntlet

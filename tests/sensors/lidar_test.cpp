@@ -405,6 +405,13 @@ TEST(LidarTest, OnlyRaysThroughSmokeAreAttenuated) {
   }
   EXPECT_GT(crossed, 1000);
   EXPECT_GT(untouched, 10000);
+  // The crossing count: every ray returns in clear air (noise-free), and a
+  // ray's path crosses the slab exactly when it ends beyond x = 2.
+  ASSERT_EQ(clear.stats.points, config.RaysPerScan());
+  const auto beyond = std::count_if(clear.scan.points.begin(), clear.scan.points.end(),
+                                    [](const LidarPoint& c) { return c.x > 2.0f; });
+  EXPECT_EQ(smoke.stats.medium_rays, beyond);
+  EXPECT_EQ(clear.stats.medium_rays, 0);
 }
 
 // ---------------------------------------------------------------- occlusion

@@ -85,6 +85,7 @@ struct Return {
 struct RayResult {
   Return returns[kMaxReturns];
   int count = 0;
+  bool crossed = false;  // its path crosses a medium volume
 };
 
 // One ray as cast: its origin (W, m) and direction (W, as traced, float),
@@ -323,6 +324,7 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   if (!medium.empty()) {
     const Eigen::Vector3d dir(hit.dir[0], hit.dir[1], hit.dir[2]);
     medium.Segments(hit.origin_W, dir, target_range, kLidarWavelengthNm, segments);
+    out.crossed = !segments.empty();
     if (!segments.empty()) {
       double tau = 0.0;
       for (const auto& s : segments) tau += s.alpha * (s.s1 - s.s0);
@@ -415,7 +417,9 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
   LidarPoint* points = block_points.data() + slice;
   ReturnLabel* labels = block_labels.data() + slice;
   PointTruth* truth = block_truth.data() + slice;
-  LidarScanStats& stats = block_stats[static_cast<std::size_t>(block)];
+  // Counted in a local (the blocks' stats share cache lines across
+  // threads) and stored once at the end.
+  LidarScanStats stats;
   int written = 0;
   // `R_WS` and `normal_W` (the hit's, a hard target only; else null) give
   // the point's truth.
@@ -446,8 +450,11 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
   };
 
   RayPacket& packet = buffers.packet;
-  Eigen::Vector3d lane_origin_W[kPacketRays];  // the origins in W, for the medium
-  Eigen::Matrix3f lane_R_WS[kPacketRays];      // the sensor's attitude, for the truth normals
+  // The sensor's poses in the packet (one per distinct fire time: one for
+  // a spinning sensor that fires a column at once), and each lane's.
+  Eigen::Vector3d pose_origin_W[kPacketRays];  // for the medium
+  Eigen::Matrix3f pose_R_WS[kPacketRays];      // for the truth normals
+  int lane_pose[kPacketRays];
   const double* offset = scene->scene_offset();
   const float tfar = static_cast<float>(config.max_range_m);
   std::size_t hint = 0;
@@ -457,14 +464,22 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
   for (int base = 0; base < count; base += kPacketRays) {
     const int lanes = std::min(kPacketRays, count - base);
     const PatternRay* rays = &pattern[static_cast<std::size_t>(first + base)];
+    int poses = 0;
     for (int j = 0; j < lanes; ++j) {
       const PatternRay& ray = rays[j];
       const Timestamp t = t_start + ray.t_ns;
-      if (t != last_t) {
+      const bool moved = t != last_t;
+      if (moved) {
         X_WS = SensorPoseAt(motion, t, &hint);
         last_t = t;
         for (int a = 0; a < 3; ++a) origin_L[a] = static_cast<float>(X_WS.translation()[a] - offset[a]);
       }
+      if (moved || j == 0) {
+        pose_origin_W[poses] = X_WS.translation();
+        pose_R_WS[poses] = X_WS.linear().cast<float>();
+        ++poses;
+      }
+      lane_pose[j] = poses - 1;
       const Eigen::Vector3d d_W = X_WS.linear() * ray.d_S;
       packet.org_x[j] = origin_L[0];
       packet.org_y[j] = origin_L[1];
@@ -475,13 +490,15 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
       packet.tnear[j] = 0.0f;
       packet.tfar[j] = tfar;
       packet.time[j] = ray.time;
-      lane_origin_W[j] = X_WS.translation();
-      lane_R_WS[j] = X_WS.linear().cast<float>();
     }
     scene->IntersectPacket(packet, lanes);
 
     const std::int64_t first_id = index * n + first + base;
     if (clear) {
+      // The lanes' noise first, in a loop of its own without branches: the
+      // draws' latency chains then overlap lane with lane.
+      CounterRandom::Pair lane_noise[kPacketRays];
+      for (int j = 0; j < lanes; ++j) lane_noise[j] = Noise(2 * static_cast<std::uint64_t>(first_id + j));
       for (int j = 0; j < lanes; ++j) {
         const float distance = packet.distance[j];
         if (!(std::isfinite(distance) && distance <= config.max_range_m &&
@@ -493,12 +510,12 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
                                           packet.dir_z[j] * packet.normal_z[j]);
         const double rho = geom_reflectivity[static_cast<std::size_t>(packet.geom[j])];
         const double i = config.intensity_scale * rho * cos_theta / (distance * distance);
-        const CounterRandom::Pair noise = Noise(2 * static_cast<std::uint64_t>(first_id + j));
+        const CounterRandom::Pair& noise = lane_noise[j];
         const double measured = i + config.receiver_noise * noise.second;
         if (!(i > 0.0 && measured >= config.detection_threshold)) continue;
         const float normal_W[3] = {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]};
         emit(rays[j], distance + config.range_noise_m * noise.first, measured,
-             ReturnLabel::kHardTarget, 0, distance, lane_R_WS[j], normal_W);
+             ReturnLabel::kHardTarget, 0, distance, pose_R_WS[lane_pose[j]], normal_W);
         ++stats.hard_returns;
         ++stats.points;
       }
@@ -516,15 +533,15 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
         const double reach =
             std::isfinite(distance) && distance <= config.max_range_m ? distance : config.max_range_m;
         const Eigen::Vector3d end =
-            lane_origin_W[j] + reach * Eigen::Vector3d(packet.dir_x[j], packet.dir_y[j], packet.dir_z[j]);
-        lo = lo.cwiseMin(lane_origin_W[j]).cwiseMin(end);
-        hi = hi.cwiseMax(lane_origin_W[j]).cwiseMax(end);
+            pose_origin_W[lane_pose[j]] + reach * Eigen::Vector3d(packet.dir_x[j], packet.dir_y[j], packet.dir_z[j]);
+        lo = lo.cwiseMin(pose_origin_W[lane_pose[j]]).cwiseMin(end);
+        hi = hi.cwiseMax(pose_origin_W[lane_pose[j]]).cwiseMax(end);
       }
       constexpr double kSlack = 1e-3;  // m
       if (!state.MayReach(lo.array() - kSlack, hi.array() + kSlack)) air = &kClearAir;
     }
     for (int j = 0; j < lanes; ++j) {
-      const CastRay cast{lane_origin_W[j],
+      const CastRay cast{pose_origin_W[lane_pose[j]],
                          {packet.dir_x[j], packet.dir_y[j], packet.dir_z[j]},
                          packet.distance[j],
                          packet.geom[j],
@@ -535,7 +552,7 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
         const Return& ret = result.returns[k];
         const bool is_hard = ret.label == ReturnLabel::kHardTarget;
         emit(rays[j], ret.range_m, ret.intensity, ret.label, k,
-             is_hard ? cast.distance : static_cast<float>(ret.range_m), lane_R_WS[j],
+             is_hard ? cast.distance : static_cast<float>(ret.range_m), pose_R_WS[lane_pose[j]],
              is_hard ? cast.normal : nullptr);
         hard |= ret.label == ReturnLabel::kHardTarget;
         soft |= ret.label == ReturnLabel::kMedium;
@@ -544,9 +561,11 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
       stats.hard_returns += hard;
       stats.medium_returns += soft;
       stats.cover_returns += cover;
+      stats.medium_rays += result.crossed;
       stats.points += result.count;
     }
   }
+  block_stats[static_cast<std::size_t>(block)] = stats;
 }
 
 Lidar::Lidar(const LidarConfig& config, const std::string& mjcf, const std::string& body,
@@ -629,6 +648,7 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
     out.stats.hard_returns += stats.hard_returns;
     out.stats.medium_returns += stats.medium_returns;
     out.stats.cover_returns += stats.cover_returns;
+    out.stats.medium_rays += stats.medium_rays;
     out.stats.intensity_sum += stats.intensity_sum;
   }
   out.scan.points.reserve(static_cast<std::size_t>(out.stats.points));

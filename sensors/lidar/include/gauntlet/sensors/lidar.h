@@ -95,6 +95,8 @@ struct LidarScanStats {
   std::int64_t hard_returns = 0;    // rays with a hard-target return
   std::int64_t medium_returns = 0;  // rays with a medium return
   std::int64_t cover_returns = 0;   // rays returned by a cover
+  std::int64_t medium_rays = 0;     // rays whose path (to the target or the maximum range) crosses a
+                                    // medium volume (a dropped ray or one a cover ends does not count)
   double intensity_sum = 0.0;       // over all points
   std::int64_t points = 0;
 };
