@@ -615,7 +615,10 @@ LabeledScan Lidar::Scan(std::int64_t index, Timestamp t_start,
     }
   }
   if (s.config.pattern == ScanPattern::kRosette) s.BuildRosettePattern(t_start);
-  s.SetMotion(motion, t_start);
+  // In the sensor's own arena: Embree's commit runs its tasks there, on the
+  // workers the cast below uses, instead of waking a second pool that then
+  // spins beside them.
+  s.arena->execute([&] { s.SetMotion(motion, t_start); });
 
   const int n = static_cast<int>(s.pattern.size());
   const int blocks = (n + kBlockRays - 1) / kBlockRays;
