@@ -52,6 +52,7 @@
 #include "gauntlet/sim/mjcf_model.h"
 #include "gauntlet/sim/simulation.h"
 #include "gauntlet/sim/world_info.h"
+#include "../sensors/mj_body_poses.h"
 #include "ray_scene.h"
 #include "rocks_world.h"
 
@@ -92,16 +93,11 @@ std::unique_ptr<World> LoadWorld(const std::string& name, const std::string& pla
   w->model = sim::LoadMjcf(w->mjcf, name);
   const sim::MjDataPtr data = sim::MakeData(w->model.get());
   mj_kinematics(w->model.get(), data.get());
-  const auto pose_of = [&](int b) {
-    const Eigen::Quaterniond q(data->xquat[4 * b], data->xquat[4 * b + 1], data->xquat[4 * b + 2],
-                               data->xquat[4 * b + 3]);
-    return MakePose(q.normalized(), Eigen::Vector3d(data->xpos[3 * b], data->xpos[3 * b + 1], data->xpos[3 * b + 2]));
-  };
-  w->X_WB0 = pose_of(mj_name2id(w->model.get(), mjOBJ_BODY, "base"));
+  w->X_WB0 = BodyPoses(data.get(), {mj_name2id(w->model.get(), mjOBJ_BODY, "base")}).front();
   const sensors::Lidar probe(sensors::LidarPreset("vlp16"), w->mjcf, "base", Pose::Identity(), 1, 1);
-  for (const std::string& body : probe.moving_bodies()) {
-    w->X_W_moving0.push_back(pose_of(mj_name2id(w->model.get(), mjOBJ_BODY, body.c_str())));
-  }
+  std::vector<int> moving;
+  for (const std::string& body : probe.moving_bodies()) moving.push_back(mj_name2id(w->model.get(), mjOBJ_BODY, body.c_str()));
+  w->X_W_moving0 = BodyPoses(data.get(), moving);
   return w;
 }
 
