@@ -67,13 +67,15 @@ expect:
   # that drift (each visual measurement holds its keyframe as exact), so the
   # fusion widens the prior by 3 % of the distance vision carried alone and
   # the returning LiDAR pulls the estimate back onto its map within a few
-  # seconds (median of the largest error from 190 s to 240 s: 0.083 m).
+  # seconds (median of the largest error from 190 s to 240 s: 0.084 m).
   - {metric: max_position_error_m, estimator: so, max: 0.25, window: {from_s: 190, to_s: 240}}
-  # Measured: ATE 0.070-0.114 m, median 0.101 m.
+  # Measured: ATE 0.067-0.126 m, median 0.102 m.
   - {metric: ate_rmse_m, estimator: so, max: 0.3}
   # Against the same engines with fixed weights, no selection and no
-  # re-acquisition: per seed 0.52, 0.81, 0.99, 1.04, 0.97 (median 0.97).
-  # Where the fixed fusion stays off the map after the block (seed 1: ATE
-  # 0.22 m) super_odometry halves it; on most seeds its scans find the map
-  # again too. The issue's 0.7x is not met; this guards "no worse".
+  # re-acquisition: per seed 1.17, 0.35, 1.10, 1.08, 0.36 (median 1.08,
+  # since the ugv's IMU carries its rolling vibration; 0.97 before). Where
+  # the fixed fusion stays off the map after the block (seeds 2 and 5: ATE
+  # 0.28 and 0.32 m) super_odometry cuts it to a third; on the other seeds
+  # its scans find the map again too and the two lie within 17 %. The
+  # issue's 0.7x is not met; this guards "no worse", with a thin margin.
   - {metric: ate_rmse_m, estimator: so, max_ratio_to: fixed, max: 1.1}
