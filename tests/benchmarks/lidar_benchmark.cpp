@@ -108,8 +108,9 @@ const World& GetWorld(const std::string& name, const std::string& platform) {
   return *slot;
 }
 
-// The sensor 0.25 m above the base: the ugv's lidar0 mount height, 0.4 m
-// above the ground, where bench_lidar_raw's rays start.
+// The sensor 0.25 m above the base: the ugv's lidar0 mount (0.4 m above
+// the ground, where bench_lidar_raw's rays start); the handheld rig and the
+// rocks world's base take the same mount.
 const Pose& SensorMount() {
   static const Pose X_BS = MakePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 0.25));
   return X_BS;
