@@ -417,8 +417,8 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
   LidarPoint* points = block_points.data() + slice;
   ReturnLabel* labels = block_labels.data() + slice;
   PointTruth* truth = block_truth.data() + slice;
-  // Counted in a local (the blocks' stats share cache lines across
-  // threads) and stored once at the end.
+  // Counted in a local and stored once at the end (neighbouring blocks'
+  // stats share cache lines; no gain was measurable either way).
   LidarScanStats stats;
   int written = 0;
   // `R_WS` and `normal_W` (the hit's, a hard target only; else null) give
@@ -496,7 +496,9 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
     const std::int64_t first_id = index * n + first + base;
     if (clear) {
       // The lanes' noise first, in a loop of its own without branches: the
-      // draws' latency chains then overlap lane with lane.
+      // draws' latency chains then overlap lane with lane. Lanes that miss
+      // draw too and leave it unused; the loop was still the faster
+      // (bench_lidar, with the pose change: +5-11 % on one thread).
       CounterRandom::Pair lane_noise[kPacketRays];
       for (int j = 0; j < lanes; ++j) lane_noise[j] = Noise(2 * static_cast<std::uint64_t>(first_id + j));
       for (int j = 0; j < lanes; ++j) {
