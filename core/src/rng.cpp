@@ -65,7 +65,27 @@ CounterRandom::CounterRandom(std::uint64_t seed, std::string_view sensor, std::s
   key_ = SplitMix64(x);
 }
 
+void CounterRandom::NormalPairs(std::uint64_t first, std::uint64_t stride, std::size_t count, double* firsts,
+                                double* seconds) const {
+#if defined(__x86_64__)
+  if (rng_detail::HasAvx512Pairs()) {
+    rng_detail::NormalPairsAvx512(key_, table_, first, stride, count, firsts, seconds);
+    return;
+  }
+#endif
+  rng_detail::NormalPairsScalar(*this, first, stride, count, firsts, seconds);
+}
+
 namespace rng_detail {
+
+void NormalPairsScalar(const CounterRandom& random, std::uint64_t first, std::uint64_t stride,
+                       std::size_t count, double* firsts, double* seconds) {
+  for (std::size_t j = 0; j < count; ++j) {
+    const CounterRandom::Pair pair = random.NormalPair(first + stride * j);
+    firsts[j] = pair.first;
+    seconds[j] = pair.second;
+  }
+}
 
 double AcklamInverseNormalCdf(double p) {
   constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,

@@ -1,5 +1,6 @@
 // Tests for core/src/rng.cpp
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -230,6 +231,44 @@ TEST(CounterRandomTest, TabulatedInverseCdfFollowsAcklam) {
   EXPECT_EQ(worst_tail, 0.0);
   // P(p in a tail) = 2/64 (binomial, 4σ): the tail branch is exercised.
   EXPECT_NEAR(in_tail / 4e6, 2.0 / 64.0, 4.0 * std::sqrt(2.0 / 64.0 / 4e6));
+}
+
+// NormalPairs is NormalPair lane by lane, bit for bit, on both paths: the
+// scalar one, and the one NormalPairs takes (the AVX-512 kernel on a CPU
+// that has it, as this project's machines do). Counts of 0, 1, a
+// partial vector, a chunk and one draw more (256 draws a chunk), and a
+// count of 100,000 that reaches both tails thousands of times; strides 1,
+// 2 and an odd large one, and a start near 2^64 whose indices wrap.
+TEST(CounterRandomTest, BatchedPairsAreTheSingleDraws) {
+  const CounterRandom r(5, "lidar0", "return_noise");
+  struct Case {
+    std::uint64_t first, stride;
+    std::size_t count;
+  };
+  const Case cases[] = {{0, 1, 0},      {3, 2, 1},     {10, 2, 7},        {1000, 1, 256},
+                        {77, 2, 257},   {5, 1, 100'000}, {1ULL << 40, 12345, 4099}, {~0ULL - 900, 1, 2000}};
+  const auto check = [&](const char* path, const auto& draw) {
+    for (const Case& c : cases) {
+      std::vector<double> firsts(c.count + 1, -99.0), seconds(c.count + 1, -99.0);
+      draw(c, firsts.data(), seconds.data());
+      int mismatches = 0;
+      for (std::size_t j = 0; j < c.count; ++j) {
+        const CounterRandom::Pair want = r.NormalPair(c.first + c.stride * j);
+        mismatches += std::memcmp(&want.first, &firsts[j], sizeof(double)) != 0 ||
+                      std::memcmp(&want.second, &seconds[j], sizeof(double)) != 0;
+      }
+      EXPECT_EQ(mismatches, 0) << path << ": first " << c.first << ", stride " << c.stride << ", count " << c.count;
+      // Nothing is written past the count.
+      EXPECT_EQ(firsts[c.count], -99.0) << path << ", count " << c.count;
+      EXPECT_EQ(seconds[c.count], -99.0) << path << ", count " << c.count;
+    }
+  };
+  check("NormalPairs", [&](const Case& c, double* f, double* s) { r.NormalPairs(c.first, c.stride, c.count, f, s); });
+  check("scalar", [&](const Case& c, double* f, double* s) {
+    rng_detail::NormalPairsScalar(r, c.first, c.stride, c.count, f, s);
+  });
+  // Where this CPU has AVX-512, NormalPairs above ran its kernel.
+  RecordProperty("path", rng_detail::HasAvx512Pairs() ? "avx512" : "scalar");
 }
 
 }  // namespace

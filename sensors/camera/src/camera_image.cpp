@@ -237,16 +237,23 @@ struct NoisySample {
 // Expose for any light-to-output channel layout: `signal(i)` is the
 // noise-free signal of output element i. Deviates come in pairs: elements
 // 2j and 2j + 1 take NormalPair(base + j).
+// The pairs are drawn a batch at a time (CounterRandom::NormalPairs, the
+// same bits as one by one).
 template <typename Signal>
 void ExposeElements(std::size_t n, std::uint64_t base, const CounterRandom& random, const NoisySample& sample,
                     Signal signal, std::uint8_t* out) {
-  std::size_t i = 0;
-  for (; i + 1 < n; i += 2) {
-    const CounterRandom::Pair z = random.NormalPair(base + i / 2);
-    out[i] = sample(signal(i), z.first);
-    out[i + 1] = sample(signal(i + 1), z.second);
+  constexpr std::size_t kBatch = 256;  // pairs: 4 KiB of deviates, in L1
+  double first[kBatch], second[kBatch];
+  for (std::size_t begin = 0; begin < n; begin += 2 * kBatch) {
+    const std::size_t end = std::min(n, begin + 2 * kBatch);
+    random.NormalPairs(base + begin / 2, 1, (end - begin + 1) / 2, first, second);
+    std::size_t i = begin;
+    for (; i + 1 < end; i += 2) {
+      out[i] = sample(signal(i), first[(i - begin) / 2]);
+      out[i + 1] = sample(signal(i + 1), second[(i - begin) / 2]);
+    }
+    if (i < end) out[i] = sample(signal(i), first[(i - begin) / 2]);
   }
-  if (i < n) out[i] = sample(signal(i), random.NormalPair(base + i / 2).first);
 }
 
 }  // namespace

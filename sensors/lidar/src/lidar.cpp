@@ -154,6 +154,7 @@ struct Lidar::Impl {
   struct Scratch {
     RayPacket packet;
     std::vector<AlphaSegment> segments;
+    double range_noise[kBlockRays], intensity_noise[kBlockRays];  // clear-air blocks: each ray's Noise
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
 
@@ -449,6 +450,19 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
     ++written;
   };
 
+  if (clear) {
+    // The block's noise first, all at once (eight rays at a time where the
+    // CPU has AVX-512): the pairs Noise(2 id) of its rays. Rays that miss
+    // draw too and leave it unused; that was still the faster.
+    if (noisy) {
+      return_noise.NormalPairs(2 * static_cast<std::uint64_t>(index * n + first), 2,
+                               static_cast<std::size_t>(count), buffers.range_noise, buffers.intensity_noise);
+    } else {
+      std::fill_n(buffers.range_noise, count, 0.0);
+      std::fill_n(buffers.intensity_noise, count, 0.0);
+    }
+  }
+
   RayPacket& packet = buffers.packet;
   // The sensor's poses in the packet (one per distinct fire time: one for
   // a spinning sensor that fires a column at once), and each lane's.
@@ -495,12 +509,8 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
 
     const std::int64_t first_id = index * n + first + base;
     if (clear) {
-      // The lanes' noise first, in a loop of its own without branches: the
-      // draws' latency chains then overlap lane with lane. Lanes that miss
-      // draw too and leave it unused; the loop was still the faster
-      // (bench_lidar, with the pose change: +5-11 % on one thread).
-      CounterRandom::Pair lane_noise[kPacketRays];
-      for (int j = 0; j < lanes; ++j) lane_noise[j] = Noise(2 * static_cast<std::uint64_t>(first_id + j));
+      const double* range_noise = buffers.range_noise + base;
+      const double* intensity_noise = buffers.intensity_noise + base;
       for (int j = 0; j < lanes; ++j) {
         const float distance = packet.distance[j];
         if (!(std::isfinite(distance) && distance <= config.max_range_m &&
@@ -512,11 +522,10 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
                                           packet.dir_z[j] * packet.normal_z[j]);
         const double rho = geom_reflectivity[static_cast<std::size_t>(packet.geom[j])];
         const double i = config.intensity_scale * rho * cos_theta / (distance * distance);
-        const CounterRandom::Pair& noise = lane_noise[j];
-        const double measured = i + config.receiver_noise * noise.second;
+        const double measured = i + config.receiver_noise * intensity_noise[j];
         if (!(i > 0.0 && measured >= config.detection_threshold)) continue;
         const float normal_W[3] = {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]};
-        emit(rays[j], distance + config.range_noise_m * noise.first, measured,
+        emit(rays[j], distance + config.range_noise_m * range_noise[j], measured,
              ReturnLabel::kHardTarget, 0, distance, pose_R_WS[lane_pose[j]], normal_W);
         ++stats.hard_returns;
         ++stats.points;

@@ -56,6 +56,12 @@ class CounterRandom {
     double second;
   };
   Pair NormalPair(std::uint64_t i) const;
+  // NormalPair(first + stride·j) for j in [0, count): its deviates into
+  // firsts[j] and seconds[j], the same bits as NormalPair lane by lane.
+  // Eight lanes at a time where the CPU has AVX-512 (chosen at run time),
+  // for the hot loops that draw a batch at once (a LiDAR packet's rays).
+  void NormalPairs(std::uint64_t first, std::uint64_t stride, std::size_t count, double* firsts,
+                   double* seconds) const;
 
  private:
   double InverseNormalCdf(double p) const;
@@ -69,9 +75,22 @@ namespace rng_detail {
 // Φ⁻¹ on kNormalCells equal cells of (0, 1): the node values, kNormalCells
 // + 1 of them (the end nodes are never read).
 inline constexpr int kNormalCells = 1024;
+// The table serves p in [kTableLo, kTableHi]; Acklam's formula the rest.
+inline constexpr double kTableLo = 1.0 / 64.0, kTableHi = 63.0 / 64.0;
 const double* NormalTable();
 // Φ⁻¹(p) by Acklam's rational approximation (relative error < 1.2e-9).
 double AcklamInverseNormalCdf(double p);
+
+// The two implementations behind CounterRandom::NormalPairs, for tests that
+// hold them to each other. The AVX-512 one exists on x86-64 only and may be
+// called only where HasAvx512Pairs() (AVX-512 F and DQ, enabled by the OS).
+void NormalPairsScalar(const CounterRandom& random, std::uint64_t first, std::uint64_t stride,
+                       std::size_t count, double* firsts, double* seconds);
+bool HasAvx512Pairs();
+#if defined(__x86_64__)
+void NormalPairsAvx512(std::uint64_t key, const double* table, std::uint64_t first, std::uint64_t stride,
+                       std::size_t count, double* firsts, double* seconds);
+#endif
 
 inline std::uint64_t SplitMix64(std::uint64_t& x) {
   std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
@@ -96,8 +115,7 @@ inline double CounterRandom::Uniform(std::uint64_t i) const {
 // < 1.7e-4, in units of σ); beyond, where Φ⁻¹ bends fast, Acklam's formula
 // itself (3 % of draws).
 inline double CounterRandom::InverseNormalCdf(double p) const {
-  constexpr double lo = 1.0 / 64.0, hi = 63.0 / 64.0;
-  if (p < lo || p > hi) [[unlikely]] return rng_detail::AcklamInverseNormalCdf(p);
+  if (p < rng_detail::kTableLo || p > rng_detail::kTableHi) [[unlikely]] return rng_detail::AcklamInverseNormalCdf(p);
   const double x = p * rng_detail::kNormalCells;
   const auto k = static_cast<std::size_t>(x);
   const double f = x - static_cast<double>(k);
