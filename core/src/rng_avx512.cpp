@@ -38,8 +38,8 @@ constexpr std::size_t kChunk = 256;
 // computed and then set by Acklam's formula in one predictable loop (a
 // branch per vector on them was mispredicted on a fifth of the vectors).
 struct Tails {
-  alignas(64) double p[2 * kChunk];
-  alignas(64) double* out[2 * kChunk];
+  alignas(64) double p[2 * kChunk + 8];
+  alignas(64) double* out[2 * kChunk + 8];
   std::size_t n = 0;
 };
 
@@ -60,8 +60,10 @@ __attribute__((target("avx512f,avx512dq"))) void InverseNormalCdf8(__m512d p, __
                                     _mm512_cmp_pd_mask(p, _mm512_set1_pd(kTableHi), _CMP_GT_OQ));
   const __m512i where = _mm512_add_epi64(_mm512_set1_epi64(reinterpret_cast<long long>(out)),
                                          _mm512_set_epi64(56, 48, 40, 32, 24, 16, 8, 0));
-  _mm512_mask_compressstoreu_pd(tails.p + tails.n, outside, p);
-  _mm512_mask_compressstoreu_epi64(tails.out + tails.n, outside, where);
+  // Compressed in a register and stored whole (the list has a vector's
+  // slack): a compressing store to memory is microcoded on some CPUs.
+  _mm512_storeu_pd(tails.p + tails.n, _mm512_maskz_compress_pd(outside, p));
+  _mm512_storeu_si512(tails.out + tails.n, _mm512_maskz_compress_epi64(outside, where));
   tails.n += static_cast<std::size_t>(__builtin_popcount(outside));
 }
 

@@ -154,7 +154,7 @@ struct Lidar::Impl {
   struct Scratch {
     RayPacket packet;
     std::vector<AlphaSegment> segments;
-    double range_noise[kBlockRays], intensity_noise[kBlockRays];  // clear-air blocks: each ray's Noise
+    double noise_first[2 * kBlockRays], noise_second[2 * kBlockRays];  // the block's noise pairs
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
 
@@ -171,13 +171,16 @@ struct Lidar::Impl {
   Pose SensorPoseAt(const std::vector<LidarMotionSample>& motion, Timestamp t,
                     std::size_t* hint) const;
   void SetMotion(const std::vector<LidarMotionSample>& motion, Timestamp t_start);
-  // The noise pair of return k, (0, 0) when the sensor has no noise.
-  CounterRandom::Pair Noise(std::uint64_t k) const {
-    return noisy ? return_noise.NormalPair(k) : CounterRandom::Pair{0.0, 0.0};
-  }
+  // The noise pairs Noise(first + stride j), j < count, into first and
+  // second (all 0 when the sensor has no noise): return_noise's pair 2 id
+  // for ray id's hard (or cover) return, 2 id + 1 for its medium return.
+  void Noise(std::uint64_t first_counter, std::uint64_t stride, int count, double* first,
+             double* second) const;
+  // `hard_noise` and `medium_noise` are the ray's two noise pairs.
   RayResult Shade(std::int64_t ray_id, const PatternRay& ray, const CastRay& cast,
                   const MediumState& medium, const LidarOcclusion& occlusion,
-                  std::vector<AlphaSegment>& segments) const;
+                  std::vector<AlphaSegment>& segments, const CounterRandom::Pair& hard_noise,
+                  const CounterRandom::Pair& medium_noise) const;
   // Casts and shades block `block` of scan `index` (rays block * kBlockRays
   // on, in packets built in place) into its slice of block_points and
   // block_labels and its block_stats.
@@ -287,9 +290,20 @@ void Lidar::Impl::SetMotion(const std::vector<LidarMotionSample>& motion, Timest
 // with two-way transmittance and dirt, the medium's soft return (Hahner et
 // al. 2021), receiver noise against the detection threshold, range noise,
 // and the return mode.
+void Lidar::Impl::Noise(std::uint64_t first_counter, std::uint64_t stride, int count, double* first,
+                        double* second) const {
+  if (noisy) {
+    return_noise.NormalPairs(first_counter, stride, static_cast<std::size_t>(count), first, second);
+  } else {
+    std::fill_n(first, count, 0.0);
+    std::fill_n(second, count, 0.0);
+  }
+}
+
 RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const CastRay& hit,
                              const MediumState& medium, const LidarOcclusion& occlusion,
-                             std::vector<AlphaSegment>& segments) const {
+                             std::vector<AlphaSegment>& segments, const CounterRandom::Pair& hard_noise,
+                             const CounterRandom::Pair& medium_noise) const {
   RayResult out;
   const auto id = static_cast<std::uint64_t>(ray_id);
   const double p_drop = 1.0 - (1.0 - config.dropout_probability) * (1.0 - occlusion.dropout_probability);
@@ -306,7 +320,7 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   if (nearest != nullptr) {
     const LidarOcclusion::Cover& cover = *nearest;
     if (cover.range_m >= config.min_range_m) {
-      const CounterRandom::Pair n = Noise(2 * id);
+      const CounterRandom::Pair& n = hard_noise;
       const double i = config.intensity_scale * cover.reflectivity / (cover.range_m * cover.range_m);
       out.returns[0] = {cover.range_m + config.range_noise_m * n.first, i + config.receiver_noise * n.second,
                         ReturnLabel::kSensorCover};
@@ -342,7 +356,7 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
     const double rho = geom_reflectivity[static_cast<std::size_t>(hit.geom)];
     const double i = config.intensity_scale * rho * cos_theta / (hit.distance * hit.distance) *
                      transmittance * window;
-    const CounterRandom::Pair n = Noise(2 * id);
+    const CounterRandom::Pair& n = hard_noise;
     hard_return = {hit.distance + config.range_noise_m * n.first, i + config.receiver_noise * n.second,
                    ReturnLabel::kHardTarget};
     hard_ok = i > 0.0 && hard_return.intensity >= config.detection_threshold;
@@ -353,7 +367,7 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
     // upper bound on its strength decides whether it could be detected and,
     // in the strongest and last modes, whether it could be reported beside
     // the hard return. The points are the same as integrating every ray.
-    const CounterRandom::Pair n = Noise(2 * id + 1);
+    const CounterRandom::Pair& n = medium_noise;
     const double noise = config.receiver_noise * n.second;
     const double most =
         config.intensity_scale * medium_model.StrengthBound(segments, target_range, transmittance) * window +
@@ -408,11 +422,13 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
   const PatternRay& mid = pattern[static_cast<std::size_t>(first + count / 2)];
   const MediumState state = medium.empty() ? MediumState() : medium.At(t_start + mid.t_ns);
   const LidarOcclusion blocked = occlusion.At(t_start + mid.t_ns);
-  // Clear air, an open aperture and no dropouts: a ray returns its hard
-  // target or nothing, shaded inline below (the arithmetic of Shade with a
-  // transmittance and window of 1).
-  const bool clear = state.empty() && blocked.covers.empty() && blocked.dirt.empty() &&
-                     config.dropout_probability == 0.0 && blocked.dropout_probability == 0.0;
+  // In clear air with an open aperture and no dropouts a ray returns its
+  // hard target or nothing, shaded inline below (the arithmetic of Shade
+  // with a transmittance and window of 1): the whole block when no volume
+  // is there, else each packet that no volume reaches.
+  const bool open = blocked.covers.empty() && blocked.dirt.empty() && config.dropout_probability == 0.0 &&
+                    blocked.dropout_probability == 0.0;
+  const bool clear = state.empty() && open;
 
   const std::size_t slice = static_cast<std::size_t>(block) * kBlockRays * kMaxReturns;
   LidarPoint* points = block_points.data() + slice;
@@ -450,17 +466,15 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
     ++written;
   };
 
+  // The block's noise first, all at once (eight pairs at a time where the
+  // CPU has AVX-512): in clear air the hard returns' pairs (ray j's at j),
+  // else the hard and the medium pairs (ray j's at 2 j and 2 j + 1). Rays
+  // that miss draw too and leave them unused; that was still the faster.
+  const auto block_counter = 2 * static_cast<std::uint64_t>(index * n + first);
   if (clear) {
-    // The block's noise first, all at once (eight rays at a time where the
-    // CPU has AVX-512): the pairs Noise(2 id) of its rays. Rays that miss
-    // draw too and leave it unused; that was still the faster.
-    if (noisy) {
-      return_noise.NormalPairs(2 * static_cast<std::uint64_t>(index * n + first), 2,
-                               static_cast<std::size_t>(count), buffers.range_noise, buffers.intensity_noise);
-    } else {
-      std::fill_n(buffers.range_noise, count, 0.0);
-      std::fill_n(buffers.intensity_noise, count, 0.0);
-    }
+    Noise(block_counter, 2, count, buffers.noise_first, buffers.noise_second);
+  } else {
+    Noise(block_counter, 1, 2 * count, buffers.noise_first, buffers.noise_second);
   }
 
   RayPacket& packet = buffers.packet;
@@ -508,36 +522,12 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
     scene->IntersectPacket(packet, lanes);
 
     const std::int64_t first_id = index * n + first + base;
-    if (clear) {
-      const double* range_noise = buffers.range_noise + base;
-      const double* intensity_noise = buffers.intensity_noise + base;
-      for (int j = 0; j < lanes; ++j) {
-        const float distance = packet.distance[j];
-        if (!(std::isfinite(distance) && distance <= config.max_range_m &&
-              distance >= config.min_range_m)) {
-          continue;
-        }
-        const double cos_theta = std::abs(packet.dir_x[j] * packet.normal_x[j] +
-                                          packet.dir_y[j] * packet.normal_y[j] +
-                                          packet.dir_z[j] * packet.normal_z[j]);
-        const double rho = geom_reflectivity[static_cast<std::size_t>(packet.geom[j])];
-        const double i = config.intensity_scale * rho * cos_theta / (distance * distance);
-        const double measured = i + config.receiver_noise * intensity_noise[j];
-        if (!(i > 0.0 && measured >= config.detection_threshold)) continue;
-        const float normal_W[3] = {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]};
-        emit(rays[j], distance + config.range_noise_m * range_noise[j], measured,
-             ReturnLabel::kHardTarget, 0, distance, pose_R_WS[lane_pose[j]], normal_W);
-        ++stats.hard_returns;
-        ++stats.points;
-      }
-      continue;
-    }
     // A packet whose rays' segments (origin to target, or to the maximum
     // range) all lie in a box no volume reaches is shaded in clear air:
     // its Segments would all be empty. The box is widened by 1 mm for the
     // float directions' rounding.
-    const MediumState* air = &state;
-    if (!state.empty()) {
+    bool clear_air = state.empty();
+    if (!clear_air) {
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInfinity), hi = -lo;
       for (int j = 0; j < lanes; ++j) {
         const float distance = packet.distance[j];
@@ -549,15 +539,46 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
         hi = hi.cwiseMax(pose_origin_W[lane_pose[j]]).cwiseMax(end);
       }
       constexpr double kSlack = 1e-3;  // m
-      if (!state.MayReach(lo.array() - kSlack, hi.array() + kSlack)) air = &kClearAir;
+      clear_air = !state.MayReach(lo.array() - kSlack, hi.array() + kSlack);
     }
+    if (clear_air && open) {
+      // The hard returns' noise pairs: ray j's at j in a clear block, at
+      // 2 j beside the medium's in a block with a volume.
+      const int stride = clear ? 1 : 2;
+      const double* range_noise = buffers.noise_first + stride * base;
+      const double* intensity_noise = buffers.noise_second + stride * base;
+      for (int j = 0; j < lanes; ++j) {
+        const float distance = packet.distance[j];
+        if (!(std::isfinite(distance) && distance <= config.max_range_m &&
+              distance >= config.min_range_m)) {
+          continue;
+        }
+        const double cos_theta = std::abs(packet.dir_x[j] * packet.normal_x[j] +
+                                          packet.dir_y[j] * packet.normal_y[j] +
+                                          packet.dir_z[j] * packet.normal_z[j]);
+        const double rho = geom_reflectivity[static_cast<std::size_t>(packet.geom[j])];
+        const double i = config.intensity_scale * rho * cos_theta / (distance * distance);
+        const double measured = i + config.receiver_noise * intensity_noise[stride * j];
+        if (!(i > 0.0 && measured >= config.detection_threshold)) continue;
+        const float normal_W[3] = {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]};
+        emit(rays[j], distance + config.range_noise_m * range_noise[stride * j], measured,
+             ReturnLabel::kHardTarget, 0, distance, pose_R_WS[lane_pose[j]], normal_W);
+        ++stats.hard_returns;
+        ++stats.points;
+      }
+      continue;
+    }
+    const MediumState* air = clear_air ? &kClearAir : &state;
     for (int j = 0; j < lanes; ++j) {
       const CastRay cast{pose_origin_W[lane_pose[j]],
                          {packet.dir_x[j], packet.dir_y[j], packet.dir_z[j]},
                          packet.distance[j],
                          packet.geom[j],
                          {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]}};
-      const RayResult result = Shade(first_id + j, rays[j], cast, *air, blocked, buffers.segments);
+      const std::size_t pair = 2 * static_cast<std::size_t>(base + j);
+      const RayResult result = Shade(first_id + j, rays[j], cast, *air, blocked, buffers.segments,
+                                     {buffers.noise_first[pair], buffers.noise_second[pair]},
+                                     {buffers.noise_first[pair + 1], buffers.noise_second[pair + 1]});
       bool hard = false, soft = false, cover = false;
       for (int k = 0; k < result.count; ++k) {
         const Return& ret = result.returns[k];
