@@ -414,6 +414,61 @@ TEST(LidarTest, OnlyRaysThroughSmokeAreAttenuated) {
   EXPECT_EQ(clear.stats.medium_rays, 0);
 }
 
+// With the sensor's noise on, a ray's draws are its own whichever path
+// shades it: a block in clear air, a packet no volume reaches in a block
+// with one, or a ray shaded beside the medium. So a volume outside the
+// room changes no bit of the scan, and a slab inside it changes no bit of
+// the rays that end before it (x < 2 - 0.05; the 0.05 m margin keeps the
+// comparison off rays whose noisy point lands just short of the slab).
+TEST(LidarTest, ANoisyRaysDrawsDoNotDependOnTheMedium) {
+  LidarConfig config = LidarPreset("os1_64");
+  config.reflectivity.clear();
+  config.default_reflectivity = 0.5;
+  ASSERT_GT(config.range_noise_m, 0.0);
+  ASSERT_GT(config.receiver_noise, 0.0);
+  MediumVolume slab;
+  slab.name = "slab";
+  slab.kind = MediumKind::kDust;
+  slab.shape = VolumeShape::kBox;
+  slab.half_extents_m = {1.0, 10.0, 10.0};
+  slab.alpha_550_per_m = 0.3;
+  slab.to = FromSeconds(10.0);
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 2);
+  const auto motion = Motion(lidar.period(), kCentre);
+  const LabeledScan clear = lidar.Scan(3, 0, motion, Medium(), {});
+  slab.center_W = {30.0, 0.0, 1.5};  // outside the room: no ray reaches it
+  const LabeledScan outside = lidar.Scan(3, 0, motion, Medium({slab}), {});
+  ASSERT_EQ(outside.scan.points.size(), clear.scan.points.size());
+  EXPECT_EQ(std::memcmp(outside.scan.points.data(), clear.scan.points.data(),
+                        clear.scan.points.size() * sizeof(LidarPoint)),
+            0);
+  EXPECT_EQ(std::memcmp(outside.truth.data(), clear.truth.data(), clear.truth.size() * sizeof(PointTruth)), 0);
+  EXPECT_EQ(outside.labels, clear.labels);
+  EXPECT_EQ(outside.stats.medium_rays, 0);
+
+  slab.center_W = {3.0, 0.0, 1.5};  // the slab 2 < x < 4
+  const LabeledScan inside = lidar.Scan(3, 0, motion, Medium({slab}), {});
+  EXPECT_GT(inside.stats.medium_rays, 1000);
+  std::size_t j = 0;
+  int compared = 0;
+  for (const LidarPoint& c : clear.scan.points) {
+    // The smoky scan's hard return of the same ray, if it has one.
+    while (j < inside.scan.points.size() &&
+           (inside.scan.points[j].t < c.t || (inside.scan.points[j].t == c.t && inside.scan.points[j].ring < c.ring) ||
+            inside.labels[j] != ReturnLabel::kHardTarget)) {
+      ++j;
+    }
+    if (c.x >= 1.95f) continue;
+    ASSERT_LT(j, inside.scan.points.size());
+    const LidarPoint& s = inside.scan.points[j];
+    ASSERT_EQ(s.t, c.t);
+    ASSERT_EQ(s.ring, c.ring);
+    EXPECT_EQ(std::memcmp(&s, &c, sizeof(LidarPoint)), 0) << "ray at t " << c.t << ", ring " << c.ring;
+    ++compared;
+  }
+  EXPECT_GT(compared, 10000);
+}
+
 // ---------------------------------------------------------------- occlusion
 
 // A cover over the left quarter (azimuth 45.2-135.2°): beyond the minimum range
