@@ -23,8 +23,10 @@
 // For the ratio to raw Embree run each case in a process of its own
 // (--benchmark_filter='BM_LidarScan/office_clear/2/'): after other cases in
 // the same process the model's two-thread figure comes out 10-20 % lower
-// while raw Embree's does not. Pin one-thread runs to a core (taskset) on a
-// machine whose cores run unevenly (docs/lidar-model.md).
+// while raw Embree's does not. Pin one-thread runs to a core (taskset): a
+// virtual machine's cores can run unevenly, and its two-thread figures can
+// move from day to day (docs/lidar-model.md): compare versions in one
+// sitting.
 //
 // Project goals (issue 3; a benchmark never fails on them): clear air
 // >= 25 Mrays/s on 2 threads and >= 50 % of the raw Embree rate on the same

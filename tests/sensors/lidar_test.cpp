@@ -420,7 +420,7 @@ TEST(LidarTest, OnlyRaysThroughSmokeAreAttenuated) {
 // room changes no bit of the scan, and a slab inside it changes no bit of
 // the rays that end before it (x < 2 - 0.05; the 0.05 m margin keeps the
 // comparison off rays whose noisy point lands just short of the slab).
-TEST(LidarTest, ANoisyRaysDrawsDoNotDependOnTheMedium) {
+TEST(LidarTest, NoisyDrawsDoNotDependOnTheMedium) {
   LidarConfig config = LidarPreset("os1_64");
   config.reflectivity.clear();
   config.default_reflectivity = 0.5;
