@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <vector>
 
@@ -467,6 +468,67 @@ TEST(LidarTest, NoisyDrawsDoNotDependOnTheMedium) {
     ++compared;
   }
   EXPECT_GT(compared, 10000);
+}
+
+// A ray's hard and medium returns draw different noise (pairs 2 id and
+// 2 id + 1): in dual mode in dust, the range errors of the two returns of a
+// ray, each against the same ray of a noise-free twin, are uncorrelated
+// (|r| < 4/sqrt(N), N rays with both returns in both scans); one shared
+// draw would make r = 1.
+TEST(LidarTest, HardAndMediumReturnsDrawIndependentNoise) {
+  LidarConfig noisy = LidarPreset("os1_64");
+  noisy.reflectivity.clear();
+  noisy.default_reflectivity = 0.5;
+  noisy.return_mode = ReturnMode::kDual;
+  LidarConfig quiet = Quiet("os1_64", 0.5);
+  quiet.return_mode = ReturnMode::kDual;
+  const Medium dust = Everywhere(0.3);
+  const auto motion = Motion(PeriodFromRate(noisy.rate_hz), kCentre);
+  const LabeledScan a = Lidar(noisy, RoomMjcf(), "base", Pose::Identity(), 4).Scan(0, 0, motion, dust, {});
+  const LabeledScan b = Lidar(quiet, RoomMjcf(), "base", Pose::Identity(), 4).Scan(0, 0, motion, dust, {});
+  // Each ray's hard and medium ranges, by (fire time, ring).
+  using Ray = std::pair<float, int>;
+  const auto ranges = [](const LabeledScan& scan) {
+    std::map<Ray, std::pair<double, double>> by_ray;
+    for (std::size_t i = 0; i < scan.scan.points.size(); ++i) {
+      const LidarPoint& p = scan.scan.points[i];
+      auto& r = by_ray.try_emplace(Ray{p.t, p.ring}, std::numeric_limits<double>::quiet_NaN(),
+                                    std::numeric_limits<double>::quiet_NaN())
+                      .first->second;
+      if (scan.labels[i] == ReturnLabel::kHardTarget) r.first = Xyz(p).norm();
+      if (scan.labels[i] == ReturnLabel::kMedium) r.second = Xyz(p).norm();
+    }
+    return by_ray;
+  };
+  const auto with_noise = ranges(a), without = ranges(b);
+  std::vector<double> hard_error, medium_error;
+  for (const auto& [ray, r] : with_noise) {
+    const auto twin = without.find(ray);
+    if (twin == without.end()) continue;
+    const auto& q = twin->second;
+    if (std::isnan(r.first) || std::isnan(r.second) || std::isnan(q.first) || std::isnan(q.second)) continue;
+    hard_error.push_back(r.first - q.first);
+    medium_error.push_back(r.second - q.second);
+  }
+  const double n = static_cast<double>(hard_error.size());
+  ASSERT_GT(n, 5000.0);
+  double mh = 0.0, mm = 0.0;
+  for (std::size_t i = 0; i < hard_error.size(); ++i) {
+    mh += hard_error[i] / n;
+    mm += medium_error[i] / n;
+  }
+  double shm = 0.0, shh = 0.0, smm = 0.0;
+  for (std::size_t i = 0; i < hard_error.size(); ++i) {
+    shm += (hard_error[i] - mh) * (medium_error[i] - mm);
+    shh += (hard_error[i] - mh) * (hard_error[i] - mh);
+    smm += (medium_error[i] - mm) * (medium_error[i] - mm);
+  }
+  const double r = shm / std::sqrt(shh * smm);
+  RecordProperty("rays_with_both", static_cast<int>(n));
+  RecordProperty("correlation", std::to_string(r));
+  EXPECT_LT(std::abs(r), 4.0 / std::sqrt(n));
+  // The errors are the configured noise: σ of the hard ones within 5 %.
+  EXPECT_NEAR(std::sqrt(shh / n), noisy.range_noise_m, 0.05 * noisy.range_noise_m);
 }
 
 // ---------------------------------------------------------------- occlusion
