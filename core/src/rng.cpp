@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "gauntlet/core/cpu.h"
+
 namespace gauntlet {
 namespace {
 
@@ -68,7 +70,7 @@ CounterRandom::CounterRandom(std::uint64_t seed, std::string_view sensor, std::s
 void CounterRandom::NormalPairs(std::uint64_t first, std::uint64_t stride, std::size_t count, double* firsts,
                                 double* seconds) const {
 #if defined(__x86_64__)
-  if (rng_detail::HasAvx512Pairs()) {
+  if (CpuHasAvx512()) {
     rng_detail::NormalPairsAvx512(key_, table_, first, stride, count, firsts, seconds);
     return;
   }

@@ -9,7 +9,7 @@
 // explicitly rounded intrinsics below can never be fused into an FMA); and
 // the tails outside the table go through the same scalar Acklam function.
 // Only functions carry the target attribute, so the rest of the library
-// stays baseline x86-64 and the kernel runs only where HasAvx512Pairs().
+// stays baseline x86-64 and the kernel runs only where CpuHasAvx512().
 #include "gauntlet/core/rng.h"
 
 #include <algorithm>
@@ -21,12 +21,6 @@
 namespace gauntlet::rng_detail {
 
 #if defined(__x86_64__)
-
-bool HasAvx512Pairs() {
-  // libgcc's check includes the OS's support of the AVX-512 state (XGETBV).
-  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-  return has;
-}
 
 namespace {
 
@@ -107,10 +101,6 @@ __attribute__((target("avx512f,avx512dq"))) void NormalPairsAvx512(std::uint64_t
     for (std::size_t t = 0; t < tails.n; ++t) *tails.out[t] = AcklamInverseNormalCdf(tails.p[t]);
   }
 }
-
-#else
-
-bool HasAvx512Pairs() { return false; }
 
 #endif
 

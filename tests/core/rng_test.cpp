@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "gauntlet/core/cpu.h"
 #include "gauntlet/core/rng.h"
 
 namespace gauntlet {
@@ -268,7 +269,7 @@ TEST(CounterRandomTest, BatchedPairsAreTheSingleDraws) {
     rng_detail::NormalPairsScalar(r, c.first, c.stride, c.count, f, s);
   });
   // Where this CPU has AVX-512, NormalPairs above ran its kernel.
-  RecordProperty("path", rng_detail::HasAvx512Pairs() ? "avx512" : "scalar");
+  RecordProperty("path", CpuHasAvx512() ? "avx512" : "scalar");
 }
 
 }  // namespace

@@ -83,10 +83,9 @@ double AcklamInverseNormalCdf(double p);
 
 // The two implementations behind CounterRandom::NormalPairs, for tests that
 // hold them to each other. The AVX-512 one exists on x86-64 only and may be
-// called only where HasAvx512Pairs() (AVX-512 F and DQ, enabled by the OS).
+// called only where CpuHasAvx512() (gauntlet/core/cpu.h).
 void NormalPairsScalar(const CounterRandom& random, std::uint64_t first, std::uint64_t stride,
                        std::size_t count, double* firsts, double* seconds);
-bool HasAvx512Pairs();
 #if defined(__x86_64__)
 void NormalPairsAvx512(std::uint64_t key, const double* table, std::uint64_t first, std::uint64_t stride,
                        std::size_t count, double* firsts, double* seconds);
