@@ -171,9 +171,9 @@ struct Lidar::Impl {
   Pose SensorPoseAt(const std::vector<LidarMotionSample>& motion, Timestamp t,
                     std::size_t* hint) const;
   void SetMotion(const std::vector<LidarMotionSample>& motion, Timestamp t_start);
-  // The noise pairs Noise(first + stride j), j < count, into first and
-  // second (all 0 when the sensor has no noise): return_noise's pair 2 id
-  // for ray id's hard (or cover) return, 2 id + 1 for its medium return.
+  // return_noise's pairs first_counter + stride·j, j < count, into first
+  // and second (all 0 when the sensor has no noise). Ray id's hard (or
+  // cover) return draws pair 2 id, its medium return pair 2 id + 1.
   void Noise(std::uint64_t first_counter, std::uint64_t stride, int count, double* first,
              double* second) const;
   // `hard_noise` and `medium_noise` are the ray's two noise pairs.
@@ -286,10 +286,6 @@ void Lidar::Impl::SetMotion(const std::vector<LidarMotionSample>& motion, Timest
   scene->SetMotion(poses);
 }
 
-// The returns of one ray (DESIGN §3): sensor cover, dropout, hard target
-// with two-way transmittance and dirt, the medium's soft return (Hahner et
-// al. 2021), receiver noise against the detection threshold, range noise,
-// and the return mode.
 void Lidar::Impl::Noise(std::uint64_t first_counter, std::uint64_t stride, int count, double* first,
                         double* second) const {
   if (noisy) {
@@ -300,6 +296,10 @@ void Lidar::Impl::Noise(std::uint64_t first_counter, std::uint64_t stride, int c
   }
 }
 
+// The returns of one ray (DESIGN §3): sensor cover, dropout, hard target
+// with two-way transmittance and dirt, the medium's soft return (Hahner et
+// al. 2021), receiver noise against the detection threshold, range noise,
+// and the return mode.
 RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const CastRay& hit,
                              const MediumState& medium, const LidarOcclusion& occlusion,
                              std::vector<AlphaSegment>& segments, const CounterRandom::Pair& hard_noise,
