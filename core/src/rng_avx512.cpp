@@ -25,12 +25,13 @@ namespace gauntlet::rng_detail {
 namespace {
 
 constexpr int kRound = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-// Draws per chunk: the tails found in a chunk are fixed at its end.
+// Pairs per chunk: the tail draws found in a chunk are set at its end.
 constexpr std::size_t kChunk = 256;
 
-// The draws outside the table, gathered branch-free while a chunk is
+// The draws outside the table, listed branch-free while a chunk is
 // computed and then set by Acklam's formula in one predictable loop (a
-// branch per vector on them was mispredicted on a fifth of the vectors).
+// fifth of the vectors hold such a draw, so a branch per vector on them
+// would be mispredicted often).
 struct Tails {
   alignas(64) double p[2 * kChunk + 8];
   alignas(64) double* out[2 * kChunk + 8];
@@ -38,8 +39,8 @@ struct Tails {
 };
 
 // Φ⁻¹ of eight uniforms in (0, 1) by the table's interpolation, stored
-// into `out` in the `valid` lanes; those lanes outside [kTableLo, kTableHi]
-// are listed in `tails` instead.
+// into `out` in the `valid` lanes; the valid lanes outside [kTableLo,
+// kTableHi] are also listed in `tails`, whose loop overwrites them.
 __attribute__((target("avx512f,avx512dq"))) void InverseNormalCdf8(__m512d p, __mmask8 valid, const double* table,
                                                                  double* out, Tails& tails) {
   const __m512d x = _mm512_mul_round_pd(p, _mm512_set1_pd(kNormalCells), kRound);

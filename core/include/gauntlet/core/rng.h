@@ -59,7 +59,8 @@ class CounterRandom {
   // NormalPair(first + stride·j) for j in [0, count): its deviates into
   // firsts[j] and seconds[j], the same bits as NormalPair lane by lane.
   // Eight lanes at a time where the CPU has AVX-512 (chosen at run time),
-  // for the hot loops that draw a batch at once (a LiDAR packet's rays).
+  // for the hot loops that draw a batch at once (a LiDAR block's rays, a
+  // camera's pixels).
   void NormalPairs(std::uint64_t first, std::uint64_t stride, std::size_t count, double* firsts,
                    double* seconds) const;
 
