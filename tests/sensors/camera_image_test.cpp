@@ -298,6 +298,35 @@ TEST(Expose, NoiseVarianceMatchesPoissonGaussian) {
   }
 }
 
+// The noise follows its stated counter layout: output values 2j and 2j + 1
+// take the two deviates of NormalPair(frame_key * n + j). An odd count over
+// several draw batches (1,073 values), read noise only (σ = 0.05, 12.75
+// counts; the shot noise of a 10^12 e- well is nil) and gamma 1, so each
+// byte is round(255 (x + σ z)): within one count of it (float rounding at a
+// step's edge), where a misplaced deviate would be off by several on
+// nearly every value.
+TEST(Expose, NoiseTakesTheStatedDeviates) {
+  SensorModel sensor;
+  sensor.gamma = 1.0;
+  sensor.read_noise = 0.05;
+  sensor.full_well_e = 1e12;
+  const CounterRandom random(7, "camera", "noise");
+  const LinearImage light = Flat(37, 29, 1, 0.5f);
+  const std::size_t n = 37 * 29;
+  const std::uint64_t frame_key = 2;
+  std::vector<std::uint8_t> out;
+  Expose(light, ExposureSetting{0.005, 1.0}, sensor, random, frame_key, 1, out);
+  ASSERT_EQ(out.size(), n);
+  int off = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const CounterRandom::Pair pair = random.NormalPair(frame_key * n + i / 2);
+    const double z = i % 2 == 0 ? pair.first : pair.second;
+    const double expected = std::clamp(std::round(255.0 * (0.5 + 0.05 * z)), 0.0, 255.0);
+    off += std::abs(out[i] - expected) > 1.0;
+  }
+  EXPECT_EQ(off, 0);
+}
+
 TEST(Expose, FramesAreReproducibleAndIndependent) {
   const CounterRandom random(7, "camera", "noise");
   const LinearImage light = Flat(64, 48, 3, 0.3f);
