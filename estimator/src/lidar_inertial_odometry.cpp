@@ -33,6 +33,16 @@ constexpr double kRegistrationSkipped = -1.0;
 constexpr double kReacquireDriftFraction = 0.03;
 constexpr double kReacquireRotationDegPerM = 0.05;
 
+// far_horizontal_range_m's bounds (LioParams): a far point's map line must
+// run within acos(0.9) = 26° of the sensor's z axis, its plane's normal
+// within asin(0.2) = 11.5° of the sensor's xy plane. A beam's strip fits a
+// line in the scan plane (|d·z_S| ≈ 0), far from the first bound; the
+// second keeps the upright walls, trunks and rocks' sides that hold x, y
+// and yaw in open terrain, and drops the tilted and level fits of strips
+// (a strip across an upright surface fits a level plane as well).
+constexpr double kFarLineMinAlignment = 0.9;
+constexpr double kFarPlaneMaxTilt = 0.2;
+
 // Coverage spans older than this are dropped: a learned window lasts 1 s.
 constexpr Timestamp kLearnedCoverageHistory_ns = 3'000'000'000;
 
@@ -82,6 +92,9 @@ std::vector<ParamSpec> LioParamSpecs(LioVariant variant) {
        "an edge point also lies this many range-noise sigmas off its ring neighbours' centroid"},
       {"max_correspondence_m", d.max_correspondence_m, 0.01, 10.0,
        "correspondences farther than this from their map feature are dropped, m"},
+      {"far_horizontal_range_m", d.far_horizontal_range_m, 0.0, 1000.0,
+       "beyond this range a point is matched only to map lines near the sensor's z axis and to planes whose "
+       "normal lies near its xy plane (a sparse LiDAR's far beam strips are not structure), m; 0 off"},
       {"map_voxel_m", d.map.voxel_size_m, 0.1, 10.0, "edge of a map voxel (one plane each), m"},
       {"map_points_per_voxel", static_cast<double>(d.map.max_points_per_voxel), 5.0, 1000.0,
        "points a map voxel keeps"},
@@ -215,6 +228,7 @@ LioParams LioParamsFrom(const ParamMap& m, LioVariant variant) {
   p.scan_voxel_m = Num(m, "scan_voxel_m");
   p.neighbour_radius_m = Num(m, "neighbour_radius_m");
   p.max_correspondence_m = Num(m, "max_correspondence_m");
+  p.far_horizontal_range_m = Num(m, "far_horizontal_range_m");
   p.edge_curvature = Num(m, "edge_curvature");
   p.edge_noise_factor = Num(m, "edge_noise_factor");
   p.map.voxel_size_m = Num(m, "map_voxel_m");
@@ -461,6 +475,14 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
   const Eigen::Matrix3d R_BW = X_WB.linear().transpose();
   const bool afs = params_.adaptive_feature_selection;
   const double gate = params_.max_correspondence_m;
+  // Beyond far_horizontal_range_m only features that hold the pose across
+  // the beams (LioParams): lines along the sensor's z, planes facing its xy
+  // plane, no point-to-point.
+  const double far_m = params_.far_horizontal_range_m;
+  const Eigen::Vector3d z_S_O = X_OS.linear().col(2);
+  const auto far = [&](const Eigen::Vector3d& p_S) {
+    return far_m > 0.0 && p_S.squaredNorm() > far_m * far_m;
+  };
   const auto add_plane = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_O,
                              const Eigen::Vector3d& n_O, const FeatureWeights& shape) {
     const Eigen::Vector3d n_W = R_WO * n_O;
@@ -481,13 +503,15 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
     if (line > plane && line > point) {
       if (!lines) return;
       const Eigen::Vector3d d = shape.line_direction;
+      if (far(p_S) && std::abs(d.dot(z_S_O)) < kFarLineMinAlignment) return;
       const Eigen::Vector3d e = q_O - shape.centroid;
       if ((e - d * d.dot(e)).norm() <= gate) {
         out.lines.push_back({p_S, X_WO_ * shape.centroid, R_WO * d, afs ? line : 1.0});
       }
     } else if (plane >= point) {
+      if (far(p_S) && std::abs(shape.normal.dot(z_S_O)) > kFarPlaneMaxTilt) return;
       if (std::abs(shape.normal.dot(q_O - shape.centroid)) <= gate) add_plane(p_S, shape.centroid, shape.normal, shape);
-    } else if ((q_O - nn.front()).norm() <= gate) {
+    } else if (!far(p_S) && (q_O - nn.front()).norm() <= gate) {
       out.points.push_back({p_S, X_WO_ * nn.front(), afs ? point : 1.0});
     }
   };
@@ -495,6 +519,7 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
   for (const Eigen::Vector3d& p_S : scan_S_) {
     const Eigen::Vector3d q_O = X_OS * p_S;
     if (const auto m = map_.NearestPlane(q_O); m && std::abs(m->signed_distance_m) <= gate) {
+      if (far(p_S) && std::abs(m->normal_W.dot(z_S_O)) > kFarPlaneMaxTilt) continue;
       add_plane(p_S, m->centroid_W, m->normal_W, m->shape);
       continue;
     }

@@ -26,3 +26,9 @@ expect:
   - {metric: endpoint_drift_pct, estimator: so, max: 0.3}
   - {metric: ate_rmse_m, estimator: so, max: 0.25}
   - {metric: distance_m, estimator: so, min: 300.0}
+  # At most 1 % of the scans flag an axis in the office (the issue's
+  # figure; the noise-free reference flags none of them). Measured: 0.82 %
+  # median, 0.4-1.7 % per seed, the forward axis in the long corridors.
+  # Measured too: ATE 0.14-0.27 m (median 0.169), end-point drift
+  # 0.05-0.16 % (median 0.101).
+  - {metric: weak_fraction, estimator: so, max: 0.01}

@@ -119,6 +119,26 @@ struct LioParams {
   double edge_noise_factor = 4.0;
   // A correspondence farther than this from its map feature is dropped, m.
   double max_correspondence_m = 1.0;
+  // Beyond this range a scan point is matched only to features that hold it in
+  // the sensor's xy plane, not along its z: its map line must run within 26°
+  // of the sensor's z axis (|d·z_S| ≥ kFarLineMinAlignment), its map plane's
+  // normal within 11.5° of the sensor's xy plane (|n·z_S| ≤ kFarPlaneMaxTilt),
+  // and it is never matched point to point. Far away a spinning LiDAR samples
+  // a surface in horizontal strips, one per beam, with gaps of range × beam
+  // spacing between them; where a gap exceeds a map voxel, the lines and
+  // tilted planes fitted there are the strips' own, and they move with the
+  // viewpoint (a beam hits a surface lower as the sensor approaches). Their
+  // residuals then pull the pitch one way scan after scan, and the far points'
+  // height turns that into a tilt the ground cannot undo (the ground holds the
+  // pitch only against a map built at the tilted poses). Measured in
+  // open_field (ugv, VLP-16, 2° between beams, 1 m map voxels): against a map
+  // built at the true poses the far points bias the pitch by −1.6 mrad a scan;
+  // from 25 m, about where one beam's strip fills a voxel (1 m / 0.035 rad =
+  // 29 m), this rule takes that to +0.05 mrad, and the loop's ATE from 20 m to
+  // 0.4 m. Off by default: indoors it also drops the far ceiling and floor,
+  // which are real planes, and the office run loses accuracy
+  // (docs/lidar-inertial-odometry.md). m; 0 off.
+  double far_horizontal_range_m = 0.0;
   VoxelMapParams map;
   // The solve; re-association stops once a solve moves the pose by less than
   // 0.1 mm and 0.1 mrad (the inertial prediction is within millimetres, so
