@@ -475,13 +475,16 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
   const Eigen::Matrix3d R_BW = X_WB.linear().transpose();
   const bool afs = params_.adaptive_feature_selection;
   const double gate = params_.max_correspondence_m;
-  // Beyond far_horizontal_range_m only features that hold the pose across
-  // the beams (LioParams): lines along the sensor's z, planes facing its xy
-  // plane, no point-to-point.
+  // Beyond far_horizontal_range_m only features that hold a point in the
+  // sensor's xy plane (LioParams): lines along the sensor's z, planes whose
+  // normal lies near its xy plane, no point-to-point.
   const double far_m = params_.far_horizontal_range_m;
   const Eigen::Vector3d z_S_O = X_OS.linear().col(2);
   const auto far = [&](const Eigen::Vector3d& p_S) {
     return far_m > 0.0 && p_S.squaredNorm() > far_m * far_m;
+  };
+  const auto plane_allowed = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& n_O) {
+    return !far(p_S) || std::abs(n_O.dot(z_S_O)) <= kFarPlaneMaxTilt;
   };
   const auto add_plane = [&](const Eigen::Vector3d& p_S, const Eigen::Vector3d& q_O,
                              const Eigen::Vector3d& n_O, const FeatureWeights& shape) {
@@ -509,7 +512,7 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
         out.lines.push_back({p_S, X_WO_ * shape.centroid, R_WO * d, afs ? line : 1.0});
       }
     } else if (plane >= point) {
-      if (far(p_S) && std::abs(shape.normal.dot(z_S_O)) > kFarPlaneMaxTilt) return;
+      if (!plane_allowed(p_S, shape.normal)) return;
       if (std::abs(shape.normal.dot(q_O - shape.centroid)) <= gate) add_plane(p_S, shape.centroid, shape.normal, shape);
     } else if (!far(p_S) && (q_O - nn.front()).norm() <= gate) {
       out.points.push_back({p_S, X_WO_ * nn.front(), afs ? point : 1.0});
@@ -519,7 +522,7 @@ Correspondences LidarInertialOdometry::Associate(const Pose& X_WB, double radius
   for (const Eigen::Vector3d& p_S : scan_S_) {
     const Eigen::Vector3d q_O = X_OS * p_S;
     if (const auto m = map_.NearestPlane(q_O); m && std::abs(m->signed_distance_m) <= gate) {
-      if (far(p_S) && std::abs(m->normal_W.dot(z_S_O)) > kFarPlaneMaxTilt) continue;
+      if (!plane_allowed(p_S, m->normal_W)) continue;
       add_plane(p_S, m->centroid_W, m->normal_W, m->shape);
       continue;
     }

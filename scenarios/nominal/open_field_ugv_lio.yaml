@@ -7,8 +7,8 @@ description: >
   VLP-16's 2-degree beams sample in strips 0.35-2.4 m apart. Lines and
   tilted planes fitted to those strips move with the viewpoint and tilt
   the estimate scan after scan; with far_horizontal_range_m a far point is
-  matched only to features that hold the pose across the beams (upright
-  planes, lines along the sensor's z), and the odometry holds.
+  matched only to features that hold it in the sensor's horizontal plane
+  (upright planes, lines along the sensor's z), and the odometry holds.
 seed: 1
 seeds: 3
 duration_s: 60
