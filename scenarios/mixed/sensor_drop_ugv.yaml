@@ -13,8 +13,9 @@ description: >
   vision's weight comes from its own quality, so it stays low while the
   camera is covered even when the LiDAR is weak too. (The side and
   front-back covers leave the VLP-16 enough of the office that its weights
-  hardly move: the mean LiDAR weight on y is 0.42 before and 0.49 with the
-  left side covered, on x 0.62 and 0.60 with front and back covered.)
+  move little: against the same seed without covers, the left cover takes
+  the LiDAR's mean weight on y from 0.52 to 0.49, front and back take x
+  from 0.68 to 0.61 and pitch from 0.77 to 0.44.)
 seed: 1
 seeds: 5
 duration_s: 330
