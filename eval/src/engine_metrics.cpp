@@ -30,6 +30,15 @@ std::map<std::string, double> EngineMetrics(const std::vector<EngineEvent>& all,
   }
   const std::vector<Interval> intervals = window.empty() ? std::vector<Interval>{{run_start, run_end}} : window;
   const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // A window that holds none of the run's time (a zone never entered) has
+  // no engine figures.
+  const bool selects_time = std::any_of(intervals.begin(), intervals.end(), [&](const Interval& i) {
+    return i.to > i.from && i.to >= run_start && i.from <= run_end;
+  });
+  if (!selects_time) {
+    return {{"engine_off_delay_s", nan}, {"engine_on_delay_s", nan}, {"engine_switches", nan}, {"engine_on_fraction", nan}};
+  }
   // On at a time: the state after the last event at or before it. The
   // exteroceptive engines start on; the learned inertial engine, the
   // fallback, starts off.
@@ -75,7 +84,6 @@ std::map<std::string, double> EngineMetrics(const std::vector<EngineEvent>& all,
     }
     if (on) on_ns += static_cast<double>(i.to - t);
   }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   return {{"engine_off_delay_s", off_delay},
           {"engine_on_delay_s", on_delay},
           {"engine_switches", switches},

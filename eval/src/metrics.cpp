@@ -360,7 +360,9 @@ std::map<std::string, double> ComputeMetrics(const GroundTruthTrajectory& truth,
   const std::size_t n = pairs.matches.size();
   m["pair_count"] = static_cast<double>(n);
   m["nees_count"] = 0.0;
-  if (n == 0) return m;
+  // One pose has no trajectory: its alignments fit it exactly, and every
+  // error would read 0. Like an empty window, it gives no figures (NaN).
+  if (n < 2) return m;
 
   // Stage 2: ATE after one Umeyama SE(3) alignment over the window.
   std::vector<Eigen::Vector3d> p_est(n);
@@ -465,7 +467,9 @@ std::map<std::string, double> ComputeMetrics(const GroundTruthTrajectory& truth,
   m["robustness_rp"] = RobustnessAuc(trans_errors, truth_motions);
   m["robustness_rr"] = RobustnessAuc(rot_errors, truth_motions);
 
-  // Stage 7: NEES, e = Log(X_est⁻¹ X_true) for the right perturbation X_est·Exp(e).
+  // Stage 7: NEES in the estimators' pose error (StateEstimate::covariance):
+  // e = [R_estᵀ (p_true − p_est); Log(R_estᵀ R_true)], the perturbation
+  // p_true = p_est + R_est ρ, R_true = R_est Exp(φ).
   double nees_sum = 0.0;
   std::size_t nees_count = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -474,7 +478,11 @@ std::map<std::string, double> ComputeMetrics(const GroundTruthTrajectory& truth,
     if (!covariance) continue;
     const Eigen::LLT<Matrix6d> llt(*covariance);
     if (llt.info() != Eigen::Success) continue;  // not positive definite: no information
-    const Vector6d e = LogSE3(pairs.P(k).inverse() * pairs.Q(k));
+    const Pose& P = pairs.P(k);
+    const Pose& Q = pairs.Q(k);
+    Vector6d e;
+    e.head<3>() = P.linear().transpose() * (Q.translation() - P.translation());
+    e.tail<3>() = LogSO3(P.linear().transpose() * Q.linear());
     nees_sum += e.dot(llt.solve(e));
     ++nees_count;
   }
@@ -540,8 +548,8 @@ const std::map<std::string, std::string>& MetricDefinitions() {
        "thresholds over the same dimensionless numbers); unitless, at most 0.7787."},
       {"nees",
        "Mean normalised estimation error squared e^T Sigma^-1 e over the poses that report a "
-       "positive-definite covariance, e = Log(X_est^-1 X_true) in the order [x y z roll pitch yaw] "
-       "of the body frame; 6 for a consistent estimator, unitless."},
+       "positive-definite covariance, e = [R_est^T (p_true - p_est); Log(R_est^T R_true)] in the order "
+       "[x y z roll pitch yaw] of the body frame; 6 for a consistent estimator, unitless."},
       {"nees_count",
        "Number of associated poses in the window whose positive-definite covariance entered the "
        "NEES."},

@@ -29,8 +29,9 @@ double Percentile(const std::vector<double>& values, double p) {
   const auto lo = static_cast<std::size_t>(std::floor(h));
   if (lo + 1 >= x.size()) return x.back();
   const double frac = h - static_cast<double>(lo);
-  // x[lo] + frac (x[lo+1] − x[lo]); returns x[lo] exactly when frac = 0, also for ±inf.
-  return frac == 0.0 ? x[lo] : x[lo] + frac * (x[lo + 1] - x[lo]);
+  // x[lo] + frac (x[lo+1] − x[lo]); x[lo] exactly when frac = 0 or the two
+  // are equal, also for ±inf (two runs that never switch: +inf, not NaN).
+  return frac == 0.0 || x[lo] == x[lo + 1] ? x[lo] : x[lo] + frac * (x[lo + 1] - x[lo]);
 }
 
 double Median(const std::vector<double>& values) { return Percentile(values, 50.0); }

@@ -77,5 +77,19 @@ TEST(EngineMetrics, SeveralIntervalsCountTogether) {
   EXPECT_DOUBLE_EQ(m.at("engine_off_delay_s"), 5.0);
 }
 
+TEST(EngineMetrics, AWindowWithNoneOfTheRunsTimeHasNoFigures) {
+  // A zone the platform never enters: the runner's window holds one
+  // interval before the run ({-2, -1} ns). Vision switches off at 15 s,
+  // which must not read as an off delay of 15 s, nor 0 switches or an on
+  // fraction of 1 pass a bound.
+  for (const auto& window : {std::vector<Interval>{{-2, -1}},
+                             std::vector<Interval>{{FromSeconds(50.0), FromSeconds(60.0)}}}) {
+    const auto m = Vision(window);
+    for (const char* name : {"engine_off_delay_s", "engine_on_delay_s", "engine_switches", "engine_on_fraction"}) {
+      EXPECT_TRUE(std::isnan(m.at(name))) << name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gauntlet::eval

@@ -342,9 +342,11 @@ TEST(LieTest, ExpAndLogAreInverse) {
 }
 
 TEST(NeesTest, ErrorsDrawnFromTheReportedCovarianceAverageSix) {
-  // δ ~ N(0, Σ) with a correlated Σ = L Lᵀ; X_true = X_est Exp(δ). Then
-  // eᵀΣ⁻¹e ~ χ²(6): mean 6, variance 12, so the mean of N draws has standard
-  // deviation sqrt(12/N) = 0.0245 for N = 20000; tolerance 4σ.
+  // δ = [ρ; φ] ~ N(0, Σ) with a correlated Σ = L Lᵀ, applied as the
+  // estimators' covariance means it (StateEstimate): p_true = p_est + R_est ρ,
+  // R_true = R_est Exp(φ), each written out here. Then eᵀΣ⁻¹e ~ χ²(6): mean
+  // 6, variance 12, so the mean of N draws has standard deviation
+  // sqrt(12/N) = 0.0245 for N = 20000; tolerance 4σ.
   Eigen::Matrix<double, 6, 6> L = Eigen::Matrix<double, 6, 6>::Zero();
   const Vector6d sd = (Vector6d() << 0.05, 0.03, 0.1, 0.01, 0.02, 0.005).finished();
   for (int r = 0; r < 6; ++r) {
@@ -358,12 +360,32 @@ TEST(NeesTest, ErrorsDrawnFromTheReportedCovarianceAverageSix) {
   for (std::size_t k = 0; k < n; ++k) {
     Vector6d z;
     for (int r = 0; r < 6; ++r) z(r) = rng.Normal();
-    run.truth[k].X_WB = run.estimate[k].X_WB * ExpSE3(L * z);
+    const Vector6d d = L * z;
+    const Pose& X = run.estimate[k].X_WB;
+    const Eigen::Matrix3d R_true = X.linear() * Eigen::AngleAxisd(d.tail<3>().norm(), d.tail<3>().normalized()).toRotationMatrix();
+    run.truth[k].X_WB = MakePose(Eigen::Quaterniond(R_true), X.translation() + X.linear() * d.head<3>());
     run.estimate[k].covariance = sigma;
   }
   const auto m = ComputeMetrics(run.truth, run.estimate, {});
   EXPECT_EQ(m.at("nees_count"), static_cast<double>(n));
   EXPECT_NEAR(m.at("nees"), 6.0, 4.0 * std::sqrt(12.0 / n));
+}
+
+TEST(NeesTest, TranslationErrorInTheEstimatesAxesNotTheTwistsOnes) {
+  // The estimate at the origin, the truth 10 m ahead along x and turned
+  // 0.2 rad in yaw; Σ = diag(10², 1, 1, 0.01², 0.01², 0.2²). By hand:
+  // e = [10, 0, 0, 0, 0, 0.2], eᵀΣ⁻¹e = 1 + 1 = 2. (The SE(3) logarithm
+  // would put (9.967, −1.0, 0) m in the translation and give 2.993.)
+  TestRun run = MakeRun(3, [](std::size_t) { return Pose::Identity(); }, [](std::size_t) { return Pose::Identity(); });
+  Vector6d variances;
+  variances << 100.0, 1.0, 1.0, 1e-4, 1e-4, 0.04;
+  for (std::size_t k = 0; k < 3; ++k) {
+    run.truth[k].X_WB = MakePose(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ())),
+                                 Eigen::Vector3d(10.0, 0.0, 0.0));
+    run.estimate[k].covariance = Matrix6d(variances.asDiagonal());
+  }
+  const auto m = ComputeMetrics(run.truth, run.estimate, {});
+  EXPECT_NEAR(m.at("nees"), 2.0, 1e-12);
 }
 
 TEST(NeesTest, NaNWithoutCovariance) {
@@ -433,6 +455,20 @@ TEST(WindowTest, EmptyWindowGivesNaNNotZero) {
   EXPECT_EQ(m.at("pair_count"), 0.0);
   for (const char* name : {"ate_rmse_m", "ate_origin_rmse_m", "endpoint_drift_pct", "distance_m",
                            "rpe_trans_m_per_m", "robustness_rp", "robustness_rr", "nees"}) {
+    EXPECT_TRUE(std::isnan(m.at(name))) << name;
+  }
+}
+
+TEST(WindowTest, OnePoseGivesNaNNotZero) {
+  // A window holding a single sample (a zone the route grazes): the
+  // estimate drifts off the truth, yet both alignments would fit one pose
+  // exactly and every error would read 0.
+  const TestRun run = DriftingLine();
+  const Timestamp t = 40 * kPeriod;
+  const auto m = ComputeMetrics(run.truth, run.estimate, {{t, t}});
+  EXPECT_EQ(m.at("pair_count"), 1.0);
+  for (const char* name : {"ate_rmse_m", "ate_origin_rmse_m", "max_position_error_m", "endpoint_error_m",
+                           "endpoint_drift_pct", "distance_m"}) {
     EXPECT_TRUE(std::isnan(m.at(name))) << name;
   }
 }

@@ -51,6 +51,17 @@ TEST(StatsTest, EndsAndSingleValue) {
   EXPECT_EQ(Percentile({4.0}, 90.0), 4.0);
 }
 
+TEST(StatsTest, EqualInfinitiesStayInfinite) {
+  // +inf is an engine delay's "never": two seeds that never switch have a
+  // median of +inf. (The interpolation x + f (y − x) alone gives inf − inf
+  // = NaN there, and so does numpy.)
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(Median({inf, inf}), inf);
+  EXPECT_EQ(Percentile({1.0, inf, inf}, 90.0), inf);
+  EXPECT_EQ(Median({2.0, inf}), inf);  // 2 + 0.5 (inf − 2)
+  EXPECT_EQ(Median({-inf, -inf, 1.0}), -inf);
+}
+
 TEST(StatsTest, NaNOrNothingGivesNaN) {
   // Unlike np.nanmedian, one seed whose metric could not be computed makes
   // the statistic NaN (np.median and np.percentile propagate NaN the same way).

@@ -61,8 +61,10 @@ struct StateEstimate {
   Timestamp t = 0;                                   // ns
   Pose X_WB = Pose::Identity();                      // body in world
   Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();  // m/s, world frame
-  // Covariance of the pose error in the 6-axis order [x y z roll pitch yaw],
-  // body frame (right perturbation X_WB Exp(δ)), m² and rad².
+  // Covariance of the pose error δ = [ρ; φ] in the 6-axis order
+  // [x y z roll pitch yaw], body axes: p_true = p_WB + R_WB ρ and
+  // R_true = R_WB Exp(φ) (translation and rotation perturbed apart), m² and
+  // rad².
   std::optional<Matrix6d> covariance;
   // The IMU biases the estimator subtracts, IMU frame (zero for an
   // estimator that assumes none).

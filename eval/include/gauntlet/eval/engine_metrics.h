@@ -13,6 +13,8 @@
 //   engine_on_fraction  fraction of [from, to] with the engine on.
 // A window of several intervals (a zone visited twice) uses the first
 // interval for the delays and all of them for the counts and the fraction.
+// A window that holds none of the run's time (a zone the platform never
+// enters) gives NaN for all four, as every other windowed metric does.
 #pragma once
 
 #include <map>
