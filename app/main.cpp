@@ -3,9 +3,11 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,6 +100,24 @@ int List() {
   return kExitPass;
 }
 
+// Option checks: an option out of its range is bad input (exit 2) naming
+// the option, the value and the rule, before anything runs.
+const CLI::Range kThreads(1, 256);
+const CLI::Range kCount(1, 1'000'000'000);
+const CLI::Validator kFinitePositive(
+    [](std::string& text) {
+      double v = 0.0;
+      try {
+        std::size_t used = 0;
+        v = std::stod(text, &used);
+        if (used != text.size()) return std::string("must be a number: ") + text;
+      } catch (const std::exception&) {
+        return std::string("must be a number: ") + text;
+      }
+      return std::isfinite(v) && v > 0.0 ? std::string() : "must be a finite number > 0: " + text;
+    },
+    "> 0");
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -121,7 +141,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
   run->add_option("--set", sets, "override a field: path=value (repeatable)");
   run->add_option("--seed", seed, "override the seed");
-  run->add_option("--threads", threads, "seeds run in parallel")->capture_default_str();
+  run->add_option("--threads", threads, "seeds run in parallel")->capture_default_str()->check(kThreads);
   run->add_flag("--record", record, "also write the sensor streams under sensors/");
   run->add_flag("--no-progress", no_progress, "no progress output");
 
@@ -131,7 +151,7 @@ int main(int argc, char** argv) {
   auto* suite = app.add_subcommand("suite", "run every scenario under the given paths");
   suite->add_option("paths", paths, "scenario files or folders")->required();
   suite->add_option("--out", out_dir, "output folder")->capture_default_str();
-  suite->add_option("--threads", threads, "seeds run in parallel")->capture_default_str();
+  suite->add_option("--threads", threads, "seeds run in parallel")->capture_default_str()->check(kThreads);
   suite->add_flag("--no-progress", no_progress, "no progress output");
 
   auto* replay = app.add_subcommand("replay", "feed a recorded run's streams to estimators");
@@ -143,7 +163,9 @@ int main(int argc, char** argv) {
   auto* dataset = app.add_subcommand("dataset", "generate the learned inertial odometry's data from a dataset file");
   dataset->add_option("dataset_file", dataset_file, "dataset file (gauntlet_dataset: 1)")->required();
   dataset->add_option("--out", out_dir, "output folder");
-  dataset->add_option("--threads", threads, "scenarios generated in parallel (the output does not depend on it)")->capture_default_str();
+  dataset->add_option("--threads", threads, "scenarios generated in parallel (the output does not depend on it)")
+      ->capture_default_str()
+      ->check(kThreads);
   dataset->add_flag("--no-progress", no_progress, "no progress output");
   bool hash_only = false;
   dataset->add_flag("--hash-only", hash_only, "print the generator hash (simulating only the probes) and stop");
@@ -157,24 +179,27 @@ int main(int argc, char** argv) {
   train->add_option("--out", weights_path, "weights file; the model card is written next to it (.json)")
       ->capture_default_str();
   train->add_option("--platform", platforms, "train on this platform only (repeatable; default: all, shared model)");
-  train->add_option("--steps", train_options.steps, "optimiser steps")->capture_default_str();
+  train->add_option("--steps", train_options.steps, "optimiser steps")->capture_default_str()->check(kCount);
   train->add_option("--mse-steps", train_options.mse_steps, "steps on the MSE loss before the NLL")
-      ->capture_default_str();
-  train->add_option("--batch", train_options.batch, "items per step")->capture_default_str();
-  train->add_option("--lr", train_options.learning_rate, "Adam learning rate")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--batch", train_options.batch, "items per step")->capture_default_str()->check(kCount);
+  train->add_option("--lr", train_options.learning_rate, "Adam learning rate")->capture_default_str()->check(kFinitePositive);
   train->add_option("--seed", train_options.seed, "item draws and augmentation")->capture_default_str();
   train->add_option("--init-seed", network_config.seed, "initial weights")->capture_default_str();
-  train->add_option("--channels", network_config.channels, "backbone width C")->capture_default_str();
-  train->add_option("--hidden", network_config.hidden, "LSTM hidden size H")->capture_default_str();
+  train->add_option("--channels", network_config.channels, "backbone width C")->capture_default_str()->check(kCount);
+  train->add_option("--hidden", network_config.hidden, "LSTM hidden size H")->capture_default_str()->check(kCount);
   train->add_option("--validate-every", train_options.validate_every, "steps between validations")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kCount);
   train->add_flag("--balance-platforms", train_options.balance_platforms,
                   "streams draw each platform equally, then its sequences by length (default: sequences by length)");
   train->add_flag("--nll-trains-mean", train_options.nll_trains_mean,
                   "in the NLL phase the NLL also trains the velocity (default: the variance only)");
   train->add_option("--yaw-range", train_options.yaw_range_deg, "random yaw augmentation, ± degrees (0: off)")
-      ->capture_default_str();
-  train->add_option("--threads", train_threads, "torch intra-op threads")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 180.0));
+  train->add_option("--threads", train_threads, "torch intra-op threads")->capture_default_str()->check(kThreads);
 
   std::vector<std::string> eval_models, eval_splits;
   std::string eval_out;
@@ -192,12 +217,13 @@ int main(int argc, char** argv) {
   adapt_imu->add_option("target_dir", adapt_target, "the unseen domain's dataset (train and test splits)")->required();
   adapt_imu->add_option("--head", adapt_request.head, "head given to the unseen platform")->capture_default_str();
   adapt_imu->add_option("--max-adapt-s", adapt_request.max_adapt_s, "s of target data to adapt on")
-      ->capture_default_str();
-  adapt_imu->add_option("--rank", adapt_request.rank, "LoRA rank")->capture_default_str();
-  adapt_imu->add_option("--alpha", adapt_request.alpha, "LoRA scale alpha")->capture_default_str();
-  adapt_imu->add_option("--steps", adapt_request.steps, "adaptation steps")->capture_default_str();
-  adapt_imu->add_option("--batch", adapt_request.batch, "windows per step")->capture_default_str();
-  adapt_imu->add_option("--lr", adapt_request.learning_rate, "Adam learning rate")->capture_default_str();
+      ->capture_default_str()
+      ->check(kFinitePositive);
+  adapt_imu->add_option("--rank", adapt_request.rank, "LoRA rank")->capture_default_str()->check(kCount);
+  adapt_imu->add_option("--alpha", adapt_request.alpha, "LoRA scale alpha")->capture_default_str()->check(kFinitePositive);
+  adapt_imu->add_option("--steps", adapt_request.steps, "adaptation steps")->capture_default_str()->check(kCount);
+  adapt_imu->add_option("--batch", adapt_request.batch, "windows per step")->capture_default_str()->check(kCount);
+  adapt_imu->add_option("--lr", adapt_request.learning_rate, "Adam learning rate")->capture_default_str()->check(kFinitePositive);
   adapt_imu->add_option("--seed", adapt_request.seed, "adapter initialisation and window draws")->capture_default_str();
   bool adapt_windows = false;
   adapt_imu->add_flag("--single-windows", adapt_windows,
@@ -206,7 +232,13 @@ int main(int argc, char** argv) {
 
   auto* list = app.add_subcommand("list", "show worlds, zones, routes, platforms, presets, estimators, degradations");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help is a ParseError too (exit 0); anything else is bad input.
+    const int code = app.exit(e);
+    return code == 0 ? kExitPass : kExitInput;
+  }
   log::SetLevel(verbose ? log::Level::kDebug : log::Level::kInfo);
 
   try {
@@ -321,22 +353,40 @@ int main(int argc, char** argv) {
       const auto files = ScenarioFiles(paths);
       std::vector<harness::Scenario> scenarios;
       for (const auto& file : files) scenarios.push_back(harness::LoadScenario(file, catalog));
+      // Each scenario writes to <out>/<name>: two of one name would overwrite.
+      std::map<std::string, std::string> file_of_name;
+      for (const auto& scenario : scenarios) {
+        const auto [it, fresh] = file_of_name.emplace(scenario.name, scenario.file);
+        if (!fresh) {
+          throw InputError(scenario.file + ": name = " + scenario.name + ": already the name of " + it->second +
+                           "; the scenarios of a suite need distinct names (each writes to <out>/<name>)");
+        }
+      }
       std::vector<reports::RunReport> reports_done;
       int status = kExitPass;
+      // A scenario that cannot run is reported as failed and the suite goes
+      // on: its junit.xml and summary list every scenario.
       for (const auto& scenario : scenarios) {
         options.out_dir = (fs::path(out_dir) / scenario.name).string();
-        try {
-          reports_done.push_back(harness::RunScenario(scenario, catalog, options));
-          if (!reports_done.back().passed()) status = std::max(status, kExitAssertion);
-        } catch (const RunError& e) {
-          std::cerr << "gauntlet: " << e.what() << "\n";
+        const auto fail = [&](const std::string& what, int code) {
+          std::cerr << "gauntlet: " << what << "\n";
           reports::RunReport failed;
           failed.scenario_name = scenario.name;
           failed.scenario_file = scenario.file;
           failed.seeds = {scenario.seed};
-          failed.run_error = e.what();
+          failed.run_error = what;
           reports_done.push_back(failed);
-          status = kExitRun;
+          status = std::max(status, code);
+        };
+        try {
+          reports_done.push_back(harness::RunScenario(scenario, catalog, options));
+          if (!reports_done.back().passed()) status = std::max(status, kExitAssertion);
+        } catch (const InputError& e) {
+          fail(e.what(), kExitInput);
+        } catch (const RunError& e) {
+          fail(e.what(), kExitRun);
+        } catch (const std::filesystem::filesystem_error& e) {
+          fail(std::string("run failed: ") + e.what(), kExitRun);
         }
       }
       fs::create_directories(out_dir);

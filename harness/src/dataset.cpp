@@ -167,8 +167,52 @@ std::string DatasetGeneratorHash(const DatasetSpec& spec, const Catalog& catalog
   return Hex(h);
 }
 
-json GenerateDataset(const DatasetSpec& spec, const Catalog& catalog, const fs::path& out, const RunOptions& options) {
-  const fs::path partial = fs::path(out.string() + ".partial");
+namespace {
+
+// Whether `inner` is `outer` or lies inside it (both absolute and normal).
+bool Within(const fs::path& inner, const fs::path& outer) {
+  const auto [o, i] = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
+  return o == outer.end();
+}
+
+// The folder a dataset is generated into, absolute and normal, after the
+// checks that keep a generation from deleting what is not a dataset: `out`
+// is replaced whole, so it must be new, empty, or an earlier dataset, and
+// it must not hold the working folder or the dataset's own files.
+fs::path DatasetTarget(const fs::path& out, const DatasetSpec& spec) {
+  const std::string flag = "dataset --out " + out.string();
+  if (out.empty()) throw InputError("dataset --out: must name a folder");
+  fs::path target = fs::weakly_canonical(fs::absolute(out));
+  if (target.filename().empty()) target = target.parent_path();  // a trailing '/'
+  if (target == target.root_path()) throw InputError(flag + ": must not be a file system's root");
+  std::error_code ec;
+  const fs::file_status status = fs::status(target, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) throw InputError(flag + ": exists and is not a folder");
+    const bool empty = fs::directory_iterator(target) == fs::directory_iterator();
+    if (!empty && !fs::exists(target / "dataset.json")) {
+      throw InputError(flag + ": holds files and no dataset.json; a generation replaces the whole folder, so it "
+                       "must be new, empty or an earlier dataset");
+    }
+  }
+  if (Within(fs::weakly_canonical(fs::current_path()), target)) {
+    throw InputError(flag + ": holds the working folder; a generation replaces the whole folder");
+  }
+  std::vector<std::string> inputs = {spec.file};
+  for (const DatasetEntry& entry : spec.entries) inputs.push_back(entry.scenario_file);
+  for (const std::string& input : inputs) {
+    if (!input.empty() && Within(fs::weakly_canonical(fs::absolute(input)), target)) {
+      throw InputError(flag + ": holds " + input + ", an input of the dataset; a generation replaces the whole folder");
+    }
+  }
+  return target;
+}
+
+}  // namespace
+
+json GenerateDataset(const DatasetSpec& spec, const Catalog& catalog, const fs::path& out_arg, const RunOptions& options) {
+  const fs::path out = DatasetTarget(out_arg, spec);
+  const fs::path partial = out.parent_path() / (out.filename().string() + ".partial");
   std::error_code ec;
   fs::remove_all(partial, ec);
   fs::create_directories(partial);
@@ -229,7 +273,6 @@ json GenerateDataset(const DatasetSpec& spec, const Catalog& catalog, const fs::
     if (!m) throw RunError((partial / "dataset.json").string() + ": write failed");
   }
   fs::remove_all(out, ec);
-  fs::create_directories(out.parent_path().empty() ? fs::path(".") : out.parent_path());
   fs::rename(partial, out);
   return manifest;
 }

@@ -1046,7 +1046,17 @@ sensors::CameraConfig ReadCamera(const Value& v, const std::string& path, const 
   camera.right_name = camera.name + "_right";
   if (camera.name.size() > 3 && camera.name.rfind("cam", 0) == 0 &&
       std::all_of(camera.name.begin() + 3, camera.name.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
-    camera.right_name = "cam" + std::to_string(std::stoi(camera.name.substr(3)) + 1);  // cam0 -> cam1
+    // cam0 -> cam1: the number plus one, in decimal digits (any length).
+    std::string digits = camera.name.substr(3);
+    digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size() - 1));
+    int k = static_cast<int>(digits.size()) - 1;
+    for (; k >= 0 && digits[static_cast<std::size_t>(k)] == '9'; --k) digits[static_cast<std::size_t>(k)] = '0';
+    if (k < 0) {
+      digits.insert(digits.begin(), '1');
+    } else {
+      ++digits[static_cast<std::size_t>(k)];
+    }
+    camera.right_name = "cam" + digits;
   }
   if (const Value* name = m.Find("right_name")) camera.right_name = ReadName(*name, m.PathOf("right_name"), false);
   camera.mount = m.String("mount", "cam0");
@@ -1589,6 +1599,10 @@ Scenario ReadScenario(const Value& root, const Catalog& catalog) {
                           kNanosPerSecond % static_cast<std::int64_t>(s.physics_rate_hz) != 0)) {
     Fail(*rate, "physics_rate_hz",
          "must divide 1000000000 (a whole number of ns per step), e.g. 500, 1000, 2000, 4000");
+  }
+  if (s.duration_s < 1.0 / s.physics_rate_hz) {
+    Fail(m.Require("duration_s"), "duration_s",
+         "must be at least one physics step (1/physics_rate_hz = " + FormatNumber(1.0 / s.physics_rate_hz) + " s)");
   }
   s.world = ReadWorld(m.Require("world"), catalog);
   s.platform = ReadPlatform(m.Require("platform"), catalog);

@@ -9,6 +9,7 @@
 //    deterministic.
 // The data come from dead reckoning with a tactical IMU (no LiDAR), which
 // keeps the test fast; the shipped dataset uses the LiDAR-inertial odometry.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -142,6 +143,50 @@ TEST(DatasetSpec, GeneratesAndReadsBackEveryRecordedBit) {
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string GenerateError(const DatasetSpec& spec, const fs::path& out) {
+  try {
+    GenerateDataset(spec, TheCatalog(), out, {});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DatasetSpec, RefusesAnOutputFolderThatIsNotADataset) {
+  // A generation replaces --out whole, so it checks before it runs and
+  // deletes nothing it did not make.
+  const fs::path p = WriteDataset("gauntlet_dataset: 1\nname: d\nsequences:\n  - {scenario: s.yaml, split: train}\n",
+                                  ScenarioText("s", 1, 2.0));
+  const fs::path dir = p.parent_path();
+  const DatasetSpec spec = LoadDatasetSpec(p, TheCatalog());
+  // A file.
+  std::ofstream(dir / "precious.txt") << "keep";
+  EXPECT_THAT(GenerateError(spec, dir / "precious.txt"), ::testing::HasSubstr("exists and is not a folder"));
+  // A folder of other files, with or without a trailing '/'.
+  fs::create_directories(dir / "user");
+  std::ofstream(dir / "user" / "notes.txt") << "keep";
+  for (const std::string& out : {(dir / "user").string(), (dir / "user").string() + "/"}) {
+    EXPECT_THAT(GenerateError(spec, out), ::testing::HasSubstr("holds files and no dataset.json")) << out;
+  }
+  // The dataset's own folder, even once it holds a dataset.json.
+  EXPECT_THAT(GenerateError(spec, dir), ::testing::HasSubstr("holds files and no dataset.json"));
+  std::ofstream(dir / "dataset.json") << "{}";
+  EXPECT_THAT(GenerateError(spec, dir), ::testing::HasSubstr("an input of the dataset"));
+  // The working folder.
+  EXPECT_THAT(GenerateError(spec, fs::current_path()), ::testing::HasSubstr("dataset --out"));
+  EXPECT_THAT(GenerateError(spec, ""), ::testing::HasSubstr("must name a folder"));
+  EXPECT_EQ(ReadFile(dir / "precious.txt"), "keep");
+  EXPECT_EQ(ReadFile(dir / "user" / "notes.txt"), "keep");
+  EXPECT_TRUE(fs::exists(p));
+  EXPECT_TRUE(fs::exists(dir / "s.yaml"));
+  // An empty folder and an earlier dataset are replaced.
+  fs::create_directories(dir / "empty");
+  EXPECT_EQ(GenerateError(spec, dir / "empty"), "");
+  EXPECT_TRUE(fs::exists(dir / "empty" / "dataset.json"));
+  EXPECT_EQ(GenerateError(spec, dir / "empty"), "");
+  fs::remove_all(dir);
 }
 
 TEST(DatasetSpec, ScenariosInParallelWriteTheSameFilesAsInSeries) {

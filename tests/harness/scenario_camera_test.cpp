@@ -53,6 +53,18 @@ TEST(ScenarioCameraTest, PresetThenOverrides) {
   EXPECT_EQ(c.sensor.read_noise, 0.004);
 }
 
+TEST(ScenarioCameraTest, TheRightImageIsNamedByTheNextNumber) {
+  // camN -> cam(N+1) in decimal digits, whatever their count (no integer
+  // overflow): cam9 -> cam10, cam099 -> cam100, and past 2^31 and 2^64.
+  const std::pair<const char*, const char*> cases[] = {
+      {"cam0", "cam1"}, {"cam9", "cam10"}, {"cam099", "cam100"}, {"cam2147483647", "cam2147483648"},
+      {"cam99999999999999999999", "cam100000000000000000000"}, {"front", "front_right"}};
+  for (const auto& [left, right] : cases) {
+    const Scenario s = Parse(std::string("sensors:\n  camera: {preset: stereo_640x480, name: ") + left + "}\n");
+    EXPECT_EQ(s.sensors.cameras[0].right_name, right) << left;
+  }
+}
+
 TEST(ScenarioCameraTest, NamesAreUniqueAcrossSensors) {
   const Scenario s = Parse(R"(sensors:
   camera: [{preset: stereo_640x480}, {preset: mono_640x480, mount: cam0}]

@@ -565,6 +565,9 @@ TEST(ScenarioLoaderErrorTest, ValuesOutOfRange) {
             "s.yaml:1:11: gauntlet = 2: unsupported schema version; must be 1");
   EXPECT_EQ(ErrorOf("gauntlet: 1\nname: x\nduration_s: 90000\n"),
             "s.yaml:3:13: duration_s = 90000: must be in (0, 86400]");
+  // Shorter than one physics step, a run would have no state to score.
+  EXPECT_EQ(ErrorOf("gauntlet: 1\nname: x\nduration_s: 0.0004\n"),
+            "s.yaml:3:13: duration_s = 0.0004: must be at least one physics step (1/physics_rate_hz = 0.001 s)");
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "physics_rate_hz: 50\n"),
             "s.yaml:7:18: physics_rate_hz = 50: must be in [100, 10000]");
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "physics_rate_hz: 3000\n"),

@@ -207,6 +207,17 @@ double ValidationMse(InertialNetwork& network, const std::vector<ImuSequence>& s
 TrainResult Train(InertialNetwork& network, const std::vector<ImuSequence>& train,
                   const std::vector<ImuSequence>& validation, const TrainOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw InputError("learned IMU training: " + what);
+  };
+  require(options.steps >= 1, "steps = " + std::to_string(options.steps) + ": must be >= 1");
+  require(options.batch >= 1, "batch = " + std::to_string(options.batch) + ": must be >= 1");
+  require(options.sequence_windows >= 1,
+          "sequence_windows = " + std::to_string(options.sequence_windows) + ": must be >= 1");
+  require(options.validate_every >= 1, "validate_every = " + std::to_string(options.validate_every) + ": must be >= 1");
+  require(options.mse_steps >= 0, "mse_steps = " + std::to_string(options.mse_steps) + ": must be >= 0");
+  require(std::isfinite(options.learning_rate) && options.learning_rate > 0.0,
+          "learning_rate = " + std::to_string(options.learning_rate) + ": must be a finite number > 0");
   torch::set_num_threads(std::max(1, options.threads));
   const int M = options.sequence_windows;
   const std::size_t span = static_cast<std::size_t>(M) * kN;

@@ -55,7 +55,10 @@ std::string DatasetGeneratorHash(const DatasetSpec& spec, const Catalog& catalog
 
 // Generates the dataset into `out` (replacing a dataset there). The files
 // are written into `out`.partial and renamed into place once complete, so a
-// failed generation leaves no half-written dataset. The scenarios run
+// failed generation leaves no half-written dataset. Before anything runs,
+// `out` must be new, an empty folder or an earlier dataset (a folder with a
+// dataset.json), and must hold neither the working folder nor the dataset's
+// own files; else InputError naming --out and the rule. The scenarios run
 // options.threads at a time; the output does not depend on the thread count.
 // Returns the manifest.
 nlohmann::json GenerateDataset(const DatasetSpec& spec, const Catalog& catalog, const std::filesystem::path& out,

@@ -1,0 +1,25 @@
+# An option out of its range is bad input: exit 2 with the option, the value
+# and the rule, before anything runs (no training step, no simulation).
+# --help stays exit 0.
+include(${CMAKE_CURRENT_LIST_DIR}/cli_test_util.cmake)
+
+set(box "${FIXTURES}/short_box.yaml")
+gauntlet(every train-imu "${WORK}/none" --validate-every 0)
+expect_exit(every 2)
+expect_contains("${every_output}" "--validate-every: Value 0 not in range 1 to 1000000000" "train-imu")
+gauntlet(lr train-imu "${WORK}/none" --lr nan)
+expect_exit(lr 2)
+expect_contains("${lr_output}" "--lr: must be a finite number > 0: nan" "train-imu")
+gauntlet(batch adapt-imu a b c --batch -1)
+expect_exit(batch 2)
+expect_contains("${batch_output}" "--batch: Value -1 not in range 1 to 1000000000" "adapt-imu")
+gauntlet(threads run "${box}" --threads 0 --out "${WORK}/out" --no-progress)
+expect_exit(threads 2)
+expect_contains("${threads_output}" "--threads: Value 0 not in range 1 to 256" "run")
+if(EXISTS "${WORK}/out")
+  message(FATAL_ERROR "${WORK}/out: written for a run with a bad option")
+endif()
+gauntlet(unknown run "${box}" --frobnicate)
+expect_exit(unknown 2)
+gauntlet(help run --help)
+expect_exit(help 0)
