@@ -26,6 +26,13 @@ DegradationParamSpec Number(const std::string& name, std::optional<double> value
   return p;
 }
 
+DegradationParamSpec Integer(const std::string& name, double value, double lo, double hi,
+                             const std::string& description) {
+  DegradationParamSpec p = Number(name, value, lo, hi, "", description);
+  p.integer = true;
+  return p;
+}
+
 DegradationParamSpec Vector(const std::string& name, const Eigen::Vector3d& value, double lo, double hi,
                             const std::string& unit, const std::string& description) {
   DegradationParamSpec p = Number(name, std::nullopt, lo, hi, unit, description);
@@ -218,7 +225,7 @@ std::vector<DegradationTypeSpec> DegradationTypes() {
                    CheckCameraMask});
   types.push_back({"camera_dirt",
                    "dirt on every camera's lens: soft blobs placed by the seed",
-                   {Number("count", 20.0, 1.0, 1000.0, "", "number of blobs"),
+                   {Integer("count", 20.0, 1.0, 1000.0, "number of blobs"),
                     Number("opacity", 0.5, 0.0, 1.0, "", "light blocked at a blob's centre"),
                     Number("radius_min", 0.02, 0.001, 1.0, "", "smallest blob radius, fraction of the height"),
                     Number("radius_max", 0.08, 0.001, 1.0, "", "largest blob radius")},

@@ -1212,7 +1212,9 @@ estimator::ParamMap ReadParams(const Value* v, const std::string& path,
       params[member.key] = ReadBool(member.value, param_path);
     } else if (std::holds_alternative<double>(spec->default_value)) {
       const Range range = HasBounds(*spec) ? Closed(spec->min, spec->max) : Range{};
-      params[member.key] = ReadNumber(member.value, param_path, range);
+      const double number = ReadNumber(member.value, param_path, range);
+      if (spec->integer && number != std::trunc(number)) Fail(member.value, param_path, "must be a whole number");
+      params[member.key] = number;
     } else {
       const std::string value = ReadString(member.value, param_path);
       if (!spec->choices.empty() && !Contains(spec->choices, value)) {
@@ -1390,6 +1392,9 @@ std::vector<DegradationEvent> ReadDegradations(const Value* v, double duration_s
         case DegradationParamSpec::Kind::kNumber:
           if (value != nullptr) {
             event.params[param.name] = ReadNumber(*value, m.PathOf(param.name), Closed(param.min, param.max));
+            if (param.integer && event.params[param.name] != std::trunc(event.params[param.name])) {
+              Fail(*value, m.PathOf(param.name), "must be a whole number");
+            }
           } else if (param.default_value) {
             event.params[param.name] = *param.default_value;
           } else if (!in_group) {

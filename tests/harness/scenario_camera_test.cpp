@@ -97,6 +97,22 @@ TEST(ScenarioCameraTest, VisualEstimatorsNeedAStereoCamera) {
   EXPECT_EQ(s.estimators[0].type, "vio");
 }
 
+TEST(ScenarioCameraTest, CountsAreWholeNumbers) {
+  // A count is never rounded: 2.5 solver iterations or blobs is a mistake.
+  EXPECT_THAT(ErrorOf("sensors:\n  lidar: {preset: vlp16}\n  camera: {preset: stereo_640x480}\nestimators:\n"
+                      "  - {name: so, type: super_odometry, params: {max_outer_iterations: 2.5}}\n"),
+              HasSubstr("estimators[0].params.max_outer_iterations = 2.5: must be a whole number"));
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: stereo_640x480}\nestimators:\n"
+                      "  - {name: v, type: vio, params: {max_features: 100.5}}\n"),
+              HasSubstr("estimators[0].params.max_features = 100.5: must be a whole number"));
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: mono_640x480}\ndegradations:\n"
+                      "  - {type: camera_dirt, name: mud, from_s: 6, to_s: 9, count: 2.5}\n"),
+              HasSubstr("degradations[0].count = 2.5: must be a whole number"));
+  const Scenario s = Parse("sensors:\n  camera: {preset: stereo_640x480}\nestimators:\n"
+                           "  - {name: v, type: vio, params: {max_features: 100}}\n");
+  EXPECT_EQ(std::get<double>(s.estimators[0].params.at("max_features")), 100.0);
+}
+
 TEST(ScenarioCameraTest, ErrorsNameFileLineFieldValueAndRule) {
   EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: fisheye}\n"),
               HasSubstr("s.yaml:8:20: sensors.camera.preset = fisheye: unknown camera preset; valid: mono_640x480, "

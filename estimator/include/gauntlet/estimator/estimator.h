@@ -121,6 +121,9 @@ struct ParamSpec {
   // A string parameter's allowed values (empty: any string). The scenario
   // loader rejects any other value, naming the valid ones.
   std::vector<std::string> choices = {};
+  // A numeric parameter that counts something: the scenario loader rejects
+  // a value that is not a whole number (2.5 iterations) rather than round it.
+  bool integer = false;
 };
 
 // One registered estimator type.

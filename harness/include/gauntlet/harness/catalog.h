@@ -55,6 +55,7 @@ struct DegradationParamSpec {
   Kind kind = Kind::kNumber;
   Eigen::Vector3d default_vector = Eigen::Vector3d::Zero();  // kVector3
   std::vector<std::string> choices = {};                     // kChoice; the first is the default
+  bool integer = false;  // kNumber: a count, so a whole number
 };
 
 // One degradation type (`degradations[i].type`), registered by the module
