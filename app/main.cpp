@@ -48,6 +48,7 @@ std::vector<std::string> ScenarioFiles(const std::vector<std::string>& paths) {
         if (entry.is_regular_file() && entry.path().extension() == ".yaml") found.push_back(entry.path().string());
       }
       std::sort(found.begin(), found.end());
+      if (found.empty()) throw InputError(p + ": a folder with no scenario files (*.yaml)");
       files.insert(files.end(), found.begin(), found.end());
     } else if (fs::exists(p)) {
       files.push_back(p);
@@ -256,7 +257,7 @@ int main(int argc, char** argv) {
       int status = kExitPass;
       for (const auto& file : ScenarioFiles(paths)) {
         try {
-          harness::LoadScenario(file, catalog);
+          harness::CheckRunnable(harness::LoadScenario(file, catalog));
           std::cout << file << ": ok\n";
         } catch (const InputError& e) {
           std::cerr << e.what() << "\n";

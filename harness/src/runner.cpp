@@ -1061,8 +1061,7 @@ std::vector<SeedRun> RunSeeds(const Scenario& scenario, const RunOptions& option
   return runs;
 }
 
-reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalog*/,
-                               const RunOptions& options) {
+void CheckRunnable(const Scenario& scenario) {
   // Sensor metrics describe the whole recorded stream, of no estimator.
   for (std::size_t i = 0; i < scenario.expect.size(); ++i) {
     const eval::Assertion& a = scenario.expect[i];
@@ -1122,6 +1121,13 @@ reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalo
       }
     }
   }
+}
+
+reports::RunReport RunScenario(const Scenario& scenario, const Catalog& /*catalog*/,
+                               const RunOptions& options) {
+  CheckRunnable(scenario);
+  // An earlier run's report must not outlive a run that fails.
+  if (!options.out_dir.empty()) ClearOutputs(options.out_dir);
   const auto wall_start = std::chrono::steady_clock::now();
   // Recorded scans are written while the run goes (they do not fit in
   // memory) into a staging folder, moved into place with the other outputs,

@@ -42,11 +42,18 @@ std::vector<DegradationTypeSpec> DegradationTypes();
 // (assertions on them name no estimator).
 std::vector<std::string> SensorMetricNames();
 
+// The checks a loaded scenario passes only against what it runs: sensor
+// metrics on the whole run and on sensors the scenario has, LiDAR and
+// camera events only with that sensor, fixed exposures one at a time and
+// within each camera's longest. Throws InputError (file, line, field,
+// value, rule). `gauntlet validate` and RunScenario both call it.
+void CheckRunnable(const Scenario& scenario);
+
 // Runs every seed of `scenario`, evaluates its assertions and, when
 // options.out_dir is set, writes report.json, junit.xml, report.html,
 // groundtruth.tum and estimate.<name>.tum (seeds after the first under
-// seeds/<seed>/). Throws RunError when a seed cannot complete; nothing is
-// written then.
+// seeds/<seed>/). An earlier run's outputs there are removed first. Throws
+// RunError when a seed cannot complete; nothing is written then.
 reports::RunReport RunScenario(const Scenario& scenario, const Catalog& catalog,
                                const RunOptions& options);
 
