@@ -120,6 +120,20 @@ json TrainImuModel(const ImuTrainingRequest& request) {
 }
 
 json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) {
+  // Labels name the table's columns and the figures' keys: each once, and
+  // not the baseline's; a split once (else its sequences count twice).
+  const std::string kBaseline = "constant_velocity";
+  std::set<std::string> labels_seen, splits_seen;
+  for (const auto& [label, path] : request.models) {
+    if (label == kBaseline || !labels_seen.insert(label).second) {
+      throw InputError("eval-imu --model " + label + "=" + path.string() + ": label " + label +
+                       (label == kBaseline ? " is the constant-speed baseline's" : " given twice") +
+                       "; each model needs its own label");
+    }
+  }
+  for (const std::string& split : request.splits) {
+    if (!splits_seen.insert(split).second) throw InputError("eval-imu --split " + split + ": given twice");
+  }
   const LoadedDataset data = ReadDataset(request.dataset_dir);
   std::vector<std::pair<std::string, li::InertialNetwork>> models;
   for (const auto& [label, path] : request.models) models.emplace_back(label, li::InertialNetwork::Load(path));
@@ -134,7 +148,6 @@ json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) 
     }
     for (const auto& s : list) sequences.emplace_back(split, &s);
   }
-  const std::string kBaseline = "constant_velocity";
   json out;
   out["dataset"] = {{"name", data.name}, {"generator_hash", data.generator_hash}};
   out["sequences"] = json::array();

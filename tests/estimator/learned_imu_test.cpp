@@ -20,6 +20,7 @@
 
 #include "gauntlet/core/error.h"
 #include "gauntlet/estimator/learned_inertial_engine.h"
+#include "gauntlet/estimator/learned_inertial_odometry.h"
 #include "gauntlet/estimator/learned_imu/imu_sequence.h"
 #include "gauntlet/estimator/learned_imu/inertial_network.h"
 #include "gauntlet/estimator/learned_imu/training.h"
@@ -446,6 +447,22 @@ TEST_F(LearnedEngineTest, AdaptationStepsStartOnceEnoughWindowsAreLabelledAndOnc
       EXPECT_FALSE(frozen.Label(Eigen::Vector3d(1.0, 0.0, 0.0)).has_value());
     }
   }
+}
+
+TEST_F(LearnedEngineTest, TheLearnedImuEstimatorRejectsAnImuNotAt200Hz) {
+  // Its windows are 200 samples: at 400 Hz each would cover 0.5 s, and the
+  // network would read every speed as half.
+  LearnedImuParams params;
+  params.model = path_.string();
+  context_.imu_rate_hz = 400.0;
+  try {
+    LearnedInertialOdometry estimator("l", params, context_);
+    FAIL() << "a 400 Hz IMU was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("400 Hz"), std::string::npos) << e.what();
+  }
+  context_.imu_rate_hz = 200.0;
+  EXPECT_NO_THROW(LearnedInertialOdometry("l", params, context_));
 }
 
 TEST_F(LearnedEngineTest, RejectsAnImuNotAt200HzAndBadParametersByName) {

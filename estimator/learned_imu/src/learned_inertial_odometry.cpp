@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "gauntlet/core/error.h"
 #include "gauntlet/estimator/imu_preintegration.h"
@@ -35,6 +36,13 @@ LearnedImuParams LearnedImuParamsFrom(const ParamMap& params) {
 LearnedInertialOdometry::LearnedInertialOdometry(std::string name, const LearnedImuParams& params,
                                                  const EstimatorContext& context)
     : name_(std::move(name)), params_(params), context_(context) {
+  if (std::abs(context.imu_rate_hz - li::kSampleRateHz) > 1e-9) {
+    std::ostringstream s;
+    s << "estimator " << name_ << " (learned_imu): the network needs a " << li::kSampleRateHz
+      << " Hz IMU (its windows are 1 s of 200 samples); the IMU runs at " << context.imu_rate_hz
+      << " Hz (set sensors.imu.rate_hz: 200)";
+    throw InputError(s.str());
+  }
   std::filesystem::path model(params_.model);
   if (model.is_relative()) model = std::filesystem::path(GAUNTLET_SOURCE_ROOT) / model;
   network_ = std::make_unique<li::InertialNetwork>(li::InertialNetwork::Load(model));
