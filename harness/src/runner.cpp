@@ -1299,25 +1299,59 @@ reports::RunReport ReplayRun(const std::string& run_dir, const Catalog& catalog,
         throw InputError(run_dir + ": no recorded scans of " + lidar.name + " (" + lidar_dir.string() + ")");
       }
       const Timestamp period = PeriodFromRate(lidar.rate_hz);
+      std::vector<Timestamp> starts;
       for (const auto& entry : fs::directory_iterator(lidar_dir)) {
         if (entry.path().extension() != ".pcd") continue;
         const Timestamp t = stamp_of(entry.path(), "scan's start");
         recorded.push_back({t + period, 0, t, l, 0, entry.path()});
+        starts.push_back(t);
+      }
+      // A LiDAR records every sweep, one period after another, from the
+      // start to the last that ends within the run: a missing scan would
+      // silently leave the estimators without it.
+      std::sort(starts.begin(), starts.end());
+      const Timestamp duration = FromSeconds(scenario.duration_s);
+      const auto expected = static_cast<std::size_t>(duration / period);
+      for (std::size_t k = 0; k < expected; ++k) {
+        const Timestamp want = static_cast<Timestamp>(k) * period;
+        if (k >= starts.size() || starts[k] != want) {
+          throw InputError(lidar_dir.string() + ": the recording lacks the scan starting at " + std::to_string(want) +
+                           " ns (" + std::to_string(starts.size()) + " of " + std::to_string(expected) +
+                           " scans at " + FormatNumber(lidar.rate_hz) + " Hz over " +
+                           FormatNumber(scenario.duration_s) + " s)");
+        }
+      }
+      if (starts.size() > expected) {
+        throw InputError(lidar_dir.string() + ": " + std::to_string(starts.size()) + " scans, more than the " +
+                         std::to_string(expected) + " a " + FormatNumber(lidar.rate_hz) + " Hz LiDAR gives in " +
+                         FormatNumber(scenario.duration_s) + " s");
       }
     }
     for (std::size_t c = 0; c < scenario.sensors.cameras.size(); ++c) {
       const sensors::CameraConfig& camera = scenario.sensors.cameras[c];
       const auto latency = static_cast<Timestamp>(std::ceil(camera.LatencyS() * 1e9));
+      std::vector<Timestamp> left_stamps;
       for (int eye = 0; eye < (camera.stereo ? 2 : 1); ++eye) {
         const std::string& name = eye == 0 ? camera.name : camera.right_name;
         const fs::path camera_dir = seed_dir / "sensors" / name;
         if (!fs::is_directory(camera_dir)) {
           throw InputError(run_dir + ": no recorded frames of " + name + " (" + camera_dir.string() + ")");
         }
+        std::vector<Timestamp> stamps;
         for (const auto& entry : fs::directory_iterator(camera_dir)) {
           if (entry.path().extension() != ".png") continue;
           const Timestamp t = stamp_of(entry.path(), "frame's mid-exposure");
           recorded.push_back({t + latency, 1, t, c, eye, entry.path()});
+          stamps.push_back(t);
+        }
+        // A stereo pair is recorded together (dropped frames drop both).
+        std::sort(stamps.begin(), stamps.end());
+        if (eye == 0) {
+          left_stamps = stamps;
+        } else if (stamps != left_stamps) {
+          throw InputError(camera_dir.string() + ": " + std::to_string(stamps.size()) + " frames against " +
+                           std::to_string(left_stamps.size()) + " of " + camera.name +
+                           ", or at other times: a stereo pair's frames are recorded together");
         }
       }
     }

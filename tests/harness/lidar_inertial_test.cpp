@@ -330,6 +330,21 @@ TEST_F(LidarInertialRunTest, ReplayGivesTheLiveEstimateAndDiagnostics) {
   for (const char* f : {"estimate.so.tum", "estimate.lio.tum", "diagnostics.so.csv"}) {
     EXPECT_EQ(ReadFile(out_ / f), ReadFile(out_ / "replay" / f)) << f;
   }
+  // A recording missing one scan is refused, naming the scan, rather than
+  // replayed as if the LiDAR had skipped it.
+  const fs::path copy = out_.parent_path() / (out_.filename().string() + "_gap");
+  fs::remove_all(copy);
+  fs::copy(out_, copy, fs::copy_options::recursive);
+  fs::remove_all(copy / "replay");
+  fs::remove(copy / "sensors" / "lidar0" / "100000000.pcd");
+  options.out_dir = (copy / "replay").string();
+  try {
+    ReplayRun(copy.string(), TheCatalog(), {}, options);
+    ADD_FAILURE() << "a recording without the scan at 0.1 s was replayed";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("lacks the scan starting at 100000000 ns")) << e.what();
+  }
+  fs::remove_all(copy);
 }
 
 // The obscurant filter scored with the ground-truth labels of every return
