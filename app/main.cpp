@@ -3,6 +3,7 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,18 @@ int List() {
 // the option, the value and the rule, before anything runs.
 const CLI::Range kThreads(1, 256);
 const CLI::Range kCount(1, 1'000'000'000);
+// A seed: decimal digits, at most 2^64 − 1 (CLI11 alone would wrap -1 and
+// clamp a larger number).
+const CLI::Validator kSeed(
+    [](std::string& text) {
+      std::uint64_t v = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+        return "must be a whole number in [0, 18446744073709551615]: " + text;
+      }
+      return std::string();
+    },
+    "0..2^64-1");
 const CLI::Validator kFinitePositive(
     [](std::string& text) {
       double v = 0.0;
@@ -141,7 +154,7 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "scenario file")->required();
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
   run->add_option("--set", sets, "override a field: path=value (repeatable)");
-  run->add_option("--seed", seed, "override the seed");
+  run->add_option("--seed", seed, "override the seed")->check(kSeed);
   run->add_option("--threads", threads, "seeds run in parallel")->capture_default_str()->check(kThreads);
   run->add_flag("--record", record, "also write the sensor streams under sensors/");
   run->add_flag("--no-progress", no_progress, "no progress output");
@@ -186,8 +199,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   train->add_option("--batch", train_options.batch, "items per step")->capture_default_str()->check(kCount);
   train->add_option("--lr", train_options.learning_rate, "Adam learning rate")->capture_default_str()->check(kFinitePositive);
-  train->add_option("--seed", train_options.seed, "item draws and augmentation")->capture_default_str();
-  train->add_option("--init-seed", network_config.seed, "initial weights")->capture_default_str();
+  train->add_option("--seed", train_options.seed, "item draws and augmentation")->capture_default_str()->check(kSeed);
+  train->add_option("--init-seed", network_config.seed, "initial weights")->capture_default_str()->check(kSeed);
   train->add_option("--channels", network_config.channels, "backbone width C")->capture_default_str()->check(kCount);
   train->add_option("--hidden", network_config.hidden, "LSTM hidden size H")->capture_default_str()->check(kCount);
   train->add_option("--validate-every", train_options.validate_every, "steps between validations")
@@ -225,7 +238,7 @@ int main(int argc, char** argv) {
   adapt_imu->add_option("--steps", adapt_request.steps, "adaptation steps")->capture_default_str()->check(kCount);
   adapt_imu->add_option("--batch", adapt_request.batch, "windows per step")->capture_default_str()->check(kCount);
   adapt_imu->add_option("--lr", adapt_request.learning_rate, "Adam learning rate")->capture_default_str()->check(kFinitePositive);
-  adapt_imu->add_option("--seed", adapt_request.seed, "adapter initialisation and window draws")->capture_default_str();
+  adapt_imu->add_option("--seed", adapt_request.seed, "adapter initialisation and window draws")->capture_default_str()->check(kSeed);
   bool adapt_windows = false;
   adapt_imu->add_flag("--single-windows", adapt_windows,
                       "adapt with OnlineAdapter on single windows instead of stateful streams");

@@ -37,6 +37,24 @@ fs::path ModelCardPath(const fs::path& weights_path) {
 }
 
 json TrainImuModel(const ImuTrainingRequest& request) {
+  // The outputs are checked before training, which takes minutes: the
+  // weights and the card beside them must be two files that can be written.
+  const fs::path& weights = request.weights_path;
+  const std::string flag = "train-imu --out " + weights.string();
+  if (weights.empty() || weights.filename().empty()) throw InputError(flag + ": must name a weights file");
+  if (ModelCardPath(weights) == weights) {
+    throw InputError(flag + ": is the model card's own name (" + ModelCardPath(weights).string() +
+                     "); give the weights another extension, e.g. .pt");
+  }
+  std::error_code ec;
+  for (const fs::path& f : {weights, ModelCardPath(weights)}) {
+    if (fs::is_directory(f, ec)) throw InputError(flag + ": " + f.string() + " is a folder");
+  }
+  const fs::path folder = weights.parent_path().empty() ? fs::path(".") : weights.parent_path();
+  fs::create_directories(folder, ec);
+  if (!fs::is_directory(folder, ec)) {
+    throw InputError(flag + ": the folder " + folder.string() + " cannot be made (" + ec.message() + ")");
+  }
   const LoadedDataset data = ReadDataset(request.dataset_dir);
   std::set<std::string> available;
   for (const auto& s : data.train) available.insert(s.platform);

@@ -856,6 +856,7 @@ sensors::ImuConfig ReadImu(const Value& v, const std::string& path, double physi
   const Value default_rate = DefaultValue(FormatNumber(imu.rate_hz), v);
   const Value& rate = m.Find("rate_hz") ? *m.Find("rate_hz") : default_rate;
   imu.rate_hz = ReadNumber(rate, m.PathOf("rate_hz"), Above(0.0));
+  if (imu.rate_hz < 1.0) Fail(rate, m.PathOf("rate_hz"), "must be at least 1 Hz");
   // Sensors sample on physics steps, so the IMU period must be whole steps.
   const double steps_per_sample = physics_rate_hz / imu.rate_hz;
   const double whole = std::round(steps_per_sample);
@@ -1596,6 +1597,11 @@ Scenario ReadScenario(const Value& root, const Catalog& catalog) {
   s.description = m.String("description", "");
   if (const Value* seed = m.Find("seed")) s.seed = ReadUnsigned(*seed, "seed");
   s.seeds = m.Int("seeds", Closed(1, 1000), 1);
+  // Seeds run seed, seed + 1, ...: the last must not wrap past 2^64 − 1.
+  if (s.seeds > 1 && s.seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(s.seeds - 1)) {
+    Fail(*m.Find("seed"), "seed", "with seeds = " + std::to_string(s.seeds) + " the last seed, seed + " +
+                                      std::to_string(s.seeds - 1) + ", must not exceed 18446744073709551615");
+  }
   s.duration_s = m.RequiredNumber("duration_s", AboveUpTo(0.0, kMaxDurationS));
   s.physics_rate_hz = m.Number("physics_rate_hz", Closed(100.0, 10000.0), 1000.0);
   // Time is integer nanoseconds: a physics step must be a whole number of them.

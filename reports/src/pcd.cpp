@@ -1,6 +1,7 @@
 #include "gauntlet/reports/pcd.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -117,6 +118,9 @@ PcdScan ReadPcd(const std::filesystem::path& path) {
     if (found == header.end() || found->second.empty()) Bad(path, key, "(missing)", "the PCD header needs it");
     return found->second;
   };
+  if (need("VERSION")[0] != "0.7" && need("VERSION")[0] != ".7") {
+    Bad(path, "VERSION", need("VERSION")[0], "must be 0.7 (the PCD format this reads)");
+  }
   if (need("DATA")[0] != "binary") Bad(path, "DATA", need("DATA")[0], "only binary PCD is read");
   const auto& names = need("FIELDS");
   const auto& sizes = need("SIZE");
@@ -149,9 +153,14 @@ PcdScan ReadPcd(const std::filesystem::path& path) {
     }
     if (size <= 0 || size > 8) Bad(path, "SIZE", sizes[i], "must be 1 to 8 bytes");
     for (const Field& f : kFields) {
-      if (names[i] == f.name && size == f.size && types[i].size() == 1 && types[i][0] == f.type) {
-        offset[f.name] = record;
+      if (names[i] != f.name) continue;
+      // A field of a known name read as another type would be garbage.
+      if (size != f.size || types[i].size() != 1 || types[i][0] != f.type) {
+        Bad(path, "FIELDS", names[i],
+            "must have SIZE " + std::to_string(f.size) + " and TYPE " + std::string(1, f.type) + ", not SIZE " +
+                sizes[i] + " TYPE " + types[i]);
       }
+      offset[f.name] = record;
     }
     record += size;
   }
@@ -163,9 +172,15 @@ PcdScan ReadPcd(const std::filesystem::path& path) {
   in.seekg(0, std::ios::end);
   const auto available = static_cast<std::size_t>(in.tellg() - body_start);
   in.seekg(body_start);
-  if (points > available / static_cast<std::size_t>(record)) {
+  if (available != points * static_cast<std::size_t>(record)) {
     Bad(path, "POINTS", std::to_string(points),
-        "the file holds " + std::to_string(available / static_cast<std::size_t>(record)) + " complete points");
+        "the data hold " + std::to_string(available) + " bytes, " + std::to_string(points) + " points of " +
+            std::to_string(record) + " bytes need " + std::to_string(points * static_cast<std::size_t>(record)));
+  }
+  if (const auto width = header.find("WIDTH"), height = header.find("HEIGHT");
+      width != header.end() && height != header.end() && !width->second.empty() && !height->second.empty() &&
+      !(height->second[0] == "1" && width->second[0] == std::to_string(points))) {
+    Bad(path, "WIDTH", width->second[0], "an unorganised scan is WIDTH = POINTS and HEIGHT 1");
   }
   std::string body(points * static_cast<std::size_t>(record), '\0');
   in.read(body.data(), static_cast<std::streamsize>(body.size()));
@@ -185,6 +200,10 @@ PcdScan ReadPcd(const std::filesystem::path& path) {
     p.x = Get<float>(r + ox);
     p.y = Get<float>(r + oy);
     p.z = Get<float>(r + oz);
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+      Bad(path, "point " + std::to_string(i), std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z),
+          "a return's coordinates must be finite");
+    }
     if (oi >= 0) p.intensity = Get<float>(r + oi);
     if (ot >= 0) p.t = Get<float>(r + ot);
     if (orr >= 0) p.ring = Get<std::uint16_t>(r + orr);

@@ -576,6 +576,11 @@ TEST(ScenarioLoaderErrorTest, ValuesOutOfRange) {
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "seeds: 0\n"),
             "s.yaml:7:8: seeds = 0: must be in [1, 1000]");
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "seed: -3\n"), "s.yaml:7:7: seed = -3: must be >= 0");
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "seed: 18446744073709551615\nseeds: 3\n"),
+            "s.yaml:7:7: seed = 18446744073709551615: with seeds = 3 the last seed, seed + 2, must not exceed "
+            "18446744073709551615");
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "sensors: {imu: {rate_hz: 0.5}}\n"),
+            "s.yaml:7:26: sensors.imu.rate_hz = 0.5: must be at least 1 Hz");
   EXPECT_EQ(ErrorOf("gauntlet: 1\nname: Big Name\n"),
             "s.yaml:2:7: name = Big Name: must match [a-z0-9_-]+");
   EXPECT_EQ(

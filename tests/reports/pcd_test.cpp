@@ -2,9 +2,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gauntlet/core/error.h"
@@ -96,11 +98,11 @@ TEST(PcdTest, TruncatedAndAsciiFilesAreRejectedWithTheRule) {
     ReadPcd(dir / "cut.pcd");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cut.pcd: POINTS = 3: the file holds 2 complete points"),
+    EXPECT_NE(std::string(e.what()).find("cut.pcd: POINTS = 3: the data hold 62 bytes, 3 points of 24 bytes need 72"),
               std::string::npos)
         << e.what();
   }
-  std::ofstream(dir / "ascii.pcd") << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  std::ofstream(dir / "ascii.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n";
   try {
     ReadPcd(dir / "ascii.pcd");
     FAIL();
@@ -110,8 +112,48 @@ TEST(PcdTest, TruncatedAndAsciiFilesAreRejectedWithTheRule) {
   EXPECT_THROW(WritePcd(dir / "n.pcd", Sample(), {0}), RunError);
   // POINTS must be a whole number the file can hold: no wrap, no huge allocation.
   for (const char* points : {"-1", "100000000000", "3x"}) {
-    std::ofstream(dir / "p.pcd") << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS " << points << "\nDATA binary\n";
+    std::ofstream(dir / "p.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS " << points
+                                 << "\nDATA binary\n";
     EXPECT_THROW(ReadPcd(dir / "p.pcd"), InputError) << points;
+  }
+}
+
+// A header that disagrees with the data, or with itself, is refused naming
+// the field: nothing is cut short, dropped or read as another type.
+TEST(PcdTest, HeadersThatDisagreeAreRejected) {
+  const fs::path dir = TempDir("header");
+  WritePcd(dir / "t.pcd", Sample(), {0, 0, 0});
+  const std::string bytes = Slurp(dir / "t.pcd");
+  const auto error_of = [&](const std::string& from, const std::string& to, const std::string& tail = "") {
+    std::string text = bytes;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    std::ofstream(dir / "e.pcd", std::ios::binary) << text << tail;
+    try {
+      ReadPcd(dir / "e.pcd");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(error_of("VERSION 0.7", "VERSION 9.9"), ::testing::HasSubstr("VERSION = 9.9: must be 0.7"));
+  EXPECT_THAT(error_of("POINTS 3", "POINTS 2"), ::testing::HasSubstr("POINTS = 2: the data hold 72 bytes"));
+  EXPECT_THAT(error_of("VERSION 0.7", "VERSION 0.7", "x"), ::testing::HasSubstr("POINTS = 3: the data hold 73 bytes"));
+  EXPECT_THAT(error_of("WIDTH 3", "WIDTH 5"), ::testing::HasSubstr("WIDTH = 5: an unorganised scan is WIDTH = POINTS"));
+  EXPECT_THAT(error_of("TYPE F F F F F U U U", "TYPE F F F F F U U I"),
+              ::testing::HasSubstr("FIELDS = label: must have SIZE 1 and TYPE U, not SIZE 1 TYPE I"));
+  // A coordinate that is not finite.
+  std::string nan = bytes;
+  const float q = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan.data() + nan.size() - 24, &q, sizeof q);
+  std::ofstream(dir / "nan.pcd", std::ios::binary) << nan;
+  try {
+    ReadPcd(dir / "nan.pcd");
+    ADD_FAILURE() << "a NaN coordinate was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("point 2 = "));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("must be finite"));
   }
 }
 
