@@ -51,21 +51,34 @@ DegradationParamSpec Choice(const std::string& name, std::vector<std::string> ch
   return p;
 }
 
+// `p`, applying only where the choice `choice` takes one of `values`.
+DegradationParamSpec OnlyWith(DegradationParamSpec p, const std::string& choice, std::vector<std::string> values) {
+  p.only_with = choice;
+  p.only_with_values = std::move(values);
+  return p;
+}
+
 // The parameters of a medium volume; `shapes` lists the default shape first.
 std::vector<DegradationParamSpec> MediumParams(std::vector<std::string> shapes) {
+  const std::vector<std::string> volumes = {"box", "sphere", "cylinder"};
   return {
       Choice("shape", std::move(shapes), "volume shape (cylinder axis vertical)"),
-      Vector("center_m", Eigen::Vector3d::Zero(), -kBig, kBig, "m", "centre in the world frame at from_s"),
-      Vector("size_m", Eigen::Vector3d(10.0, 10.0, 4.0), 1e-3, kBig, "m", "box: full size along x, y, z"),
-      Number("radius_m", 2.0, 1e-3, kBig, "m", "sphere and cylinder radius"),
-      Number("height_m", 3.0, 1e-3, kBig, "m", "cylinder height"),
+      OnlyWith(Vector("center_m", Eigen::Vector3d::Zero(), -kBig, kBig, "m", "centre in the world frame at from_s"),
+               "shape", volumes),
+      OnlyWith(Vector("size_m", Eigen::Vector3d(10.0, 10.0, 4.0), 1e-3, kBig, "m", "box: full size along x, y, z"),
+               "shape", {"box"}),
+      OnlyWith(Number("radius_m", 2.0, 1e-3, kBig, "m", "sphere and cylinder radius"), "shape",
+               {"sphere", "cylinder"}),
+      OnlyWith(Number("height_m", 3.0, 1e-3, kBig, "m", "cylinder height"), "shape", {"cylinder"}),
       Number("alpha_per_m", std::nullopt, 0.0, 100.0, "1/m", "extinction coefficient at 550 nm at full density"),
       Number("visibility_m", std::nullopt, 0.01, kBig, "m",
              "meteorological optical range at full density, ln 20 / alpha"),
-      Number("falloff_m", 0.0, 0.0, kBig, "m", "density rises from 0 at the edge to full this far inside"),
+      OnlyWith(Number("falloff_m", 0.0, 0.0, kBig, "m", "density rises from 0 at the edge to full this far inside"),
+               "shape", volumes),
       Number("ramp_in_s", 0.0, 0.0, kBig, "s", "density rises linearly from 0 over this time after from_s"),
       Number("ramp_out_s", 0.0, 0.0, kBig, "s", "density falls linearly to 0 over this time before to_s"),
-      Vector("wind_mps", Eigen::Vector3d::Zero(), -100.0, 100.0, "m/s", "the volume drifts with this velocity"),
+      OnlyWith(Vector("wind_mps", Eigen::Vector3d::Zero(), -100.0, 100.0, "m/s", "the volume drifts with this velocity"),
+               "shape", volumes),
   };
 }
 
@@ -134,6 +147,13 @@ std::string CheckRamps(const DegradationEvent& e) {
   return "";
 }
 
+std::string CheckGlare(const DegradationEvent& e) {
+  if (e.choices.at("source") == "sun" && e.vectors.at("position_m").norm() == 0.0) {
+    return "a sun glare's position_m is the direction towards the sun: it must not be zero";
+  }
+  return "";
+}
+
 std::string CheckCameraMask(const DegradationEvent& e) {
   if (e.choices.at("shape") == "rect" &&
       (e.params.at("u1") <= e.params.at("u0") || e.params.at("v1") <= e.params.at("v0"))) {
@@ -193,10 +213,14 @@ std::vector<DegradationTypeSpec> DegradationTypes() {
   auto darkness = RampParams();
   darkness.insert(darkness.begin(),
                   {Choice("region", {"everywhere", "box"}, "everywhere: all lights; box: surfaces inside go unlit"),
-                   Vector("center_m", Eigen::Vector3d::Zero(), -kBig, kBig, "m", "box centre in the world frame"),
-                   Vector("size_m", Eigen::Vector3d(10.0, 10.0, 4.0), 1e-3, kBig, "m", "box: full size along x, y, z"),
+                   OnlyWith(Vector("center_m", Eigen::Vector3d::Zero(), -kBig, kBig, "m", "box centre in the world frame"),
+                            "region", {"box"}),
+                   OnlyWith(Vector("size_m", Eigen::Vector3d(10.0, 10.0, 4.0), 1e-3, kBig, "m",
+                                   "box: full size along x, y, z"),
+                            "region", {"box"}),
                    Number("level", 0.02, 0.0, 1.0, "", "light left in the dark (fraction)"),
-                   Number("falloff_m", 0.5, 0.0, kBig, "m", "box: light returns linearly over this distance outside")});
+                   OnlyWith(Number("falloff_m", 0.5, 0.0, kBig, "m", "box: light returns linearly over this distance outside"),
+                            "region", {"box"})});
   types.push_back({"darkness", "darkness everywhere or in a region of the world (every camera)", darkness, {},
                    CheckRamps});
   types.push_back({"glare",
@@ -208,17 +232,20 @@ std::vector<DegradationTypeSpec> DegradationTypes() {
                     Number("radius_px", 20.0, 0.1, 10000.0, "px", "glare falls to half at this image distance"),
                     Number("ghost_gain", 0.15, 0.0, 10.0, "", "lens-flare ghost's peak relative to the source's")},
                    {},
-                   nullptr});
+                   CheckGlare});
   types.push_back({"camera_mask",
                    "an occluder on every camera's lens (tape, a finger, a cover)",
                    {Choice("shape", {"rect", "circle"}, "occluder shape in the image"),
-                    Number("u0", 0.0, 0.0, 1.0, "", "rect: left edge, fraction of the width"),
-                    Number("v0", 0.0, 0.0, 1.0, "", "rect: top edge, fraction of the height"),
-                    Number("u1", 1.0, 0.0, 1.0, "", "rect: right edge"),
-                    Number("v1", 1.0, 0.0, 1.0, "", "rect: bottom edge"),
-                    Number("center_u", 0.5, 0.0, 1.0, "", "circle: centre, fraction of the width"),
-                    Number("center_v", 0.5, 0.0, 1.0, "", "circle: centre, fraction of the height"),
-                    Number("radius", 0.2, 1e-3, 2.0, "", "circle: radius, fraction of the height"),
+                    OnlyWith(Number("u0", 0.0, 0.0, 1.0, "", "rect: left edge, fraction of the width"), "shape", {"rect"}),
+                    OnlyWith(Number("v0", 0.0, 0.0, 1.0, "", "rect: top edge, fraction of the height"), "shape", {"rect"}),
+                    OnlyWith(Number("u1", 1.0, 0.0, 1.0, "", "rect: right edge"), "shape", {"rect"}),
+                    OnlyWith(Number("v1", 1.0, 0.0, 1.0, "", "rect: bottom edge"), "shape", {"rect"}),
+                    OnlyWith(Number("center_u", 0.5, 0.0, 1.0, "", "circle: centre, fraction of the width"), "shape",
+                             {"circle"}),
+                    OnlyWith(Number("center_v", 0.5, 0.0, 1.0, "", "circle: centre, fraction of the height"), "shape",
+                             {"circle"}),
+                    OnlyWith(Number("radius", 0.2, 1e-3, 2.0, "", "circle: radius, fraction of the height"), "shape",
+                             {"circle"}),
                     Number("opacity", 1.0, 0.0, 1.0, "", "light blocked inside"),
                     Number("softness", 0.02, 0.0, 1.0, "", "out-of-focus edge width, fraction of the height")},
                    {},

@@ -1409,6 +1409,17 @@ std::vector<DegradationEvent> ReadDegradations(const Value* v, double duration_s
       throw InputError(item.where, m.path(), Join(given_of_group, false),
                        "give exactly one of " + Join(spec->one_of, false));
     }
+    // A parameter of another shape (or region) would be silently unused.
+    for (const DegradationParamSpec& param : spec->params) {
+      const Value* value = m.Find(param.name);
+      if (value == nullptr || param.only_with.empty()) continue;
+      const std::string& choice = event.choices.at(param.only_with);
+      if (!Contains(param.only_with_values, choice)) {
+        Fail(*value, m.PathOf(param.name),
+             "applies only with " + param.only_with + " " + Join(param.only_with_values, false) + "; this event's " +
+                 param.only_with + " is " + choice);
+      }
+    }
     if (spec->check) {
       const std::string broken = spec->check(event);
       if (!broken.empty()) throw InputError(item.where, m.path(), "", broken);

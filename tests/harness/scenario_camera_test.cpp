@@ -97,6 +97,33 @@ TEST(ScenarioCameraTest, VisualEstimatorsNeedAStereoCamera) {
   EXPECT_EQ(s.estimators[0].type, "vio");
 }
 
+TEST(ScenarioCameraTest, AParameterOfAnotherShapeIsAnError) {
+  // Each would otherwise be read and never used.
+  EXPECT_THAT(ErrorOf("degradations:\n  - {type: smoke, name: s, from_s: 1, to_s: 2, shape: box, radius_m: 3, "
+                      "alpha_per_m: 1}\n"),
+              HasSubstr("degradations[0].radius_m = 3: applies only with shape sphere, cylinder; this event's shape "
+                        "is box"));
+  EXPECT_THAT(ErrorOf("degradations:\n  - {type: fog, name: f, from_s: 1, to_s: 2, center_m: [1, 2, 3], "
+                      "visibility_m: 50}\n"),
+              HasSubstr("degradations[0].center_m = [1, 2, 3]: applies only with shape box, sphere, cylinder; this "
+                        "event's shape is everywhere"));
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: mono_640x480}\ndegradations:\n"
+                      "  - {type: darkness, name: d, from_s: 1, to_s: 2, size_m: [1, 1, 1]}\n"),
+              HasSubstr("degradations[0].size_m = [1, 1, 1]: applies only with region box"));
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: mono_640x480}\ndegradations:\n"
+                      "  - {type: camera_mask, name: m, from_s: 1, to_s: 2, shape: rect, radius: 0.3}\n"),
+              HasSubstr("degradations[0].radius = 0.3: applies only with shape circle; this event's shape is rect"));
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: mono_640x480}\ndegradations:\n"
+                      "  - {type: glare, name: g, from_s: 1, to_s: 2, source: sun, position_m: [0, 0, 0]}\n"),
+              HasSubstr("must not be zero"));
+  // The same parameters with their own shape load.
+  const Scenario s = Parse("sensors:\n  camera: {preset: mono_640x480}\ndegradations:\n"
+                           "  - {type: smoke, name: s, from_s: 1, to_s: 2, shape: cylinder, radius_m: 3, height_m: 2, "
+                           "alpha_per_m: 1}\n"
+                           "  - {type: camera_mask, name: m, from_s: 1, to_s: 2, shape: circle, radius: 0.3}\n");
+  EXPECT_EQ(s.degradations[0].params.at("radius_m"), 3.0);
+}
+
 TEST(ScenarioCameraTest, CountsAreWholeNumbers) {
   // A count is never rounded: 2.5 solver iterations or blobs is a mistake.
   EXPECT_THAT(ErrorOf("sensors:\n  lidar: {preset: vlp16}\n  camera: {preset: stereo_640x480}\nestimators:\n"

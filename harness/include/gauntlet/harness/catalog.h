@@ -56,6 +56,11 @@ struct DegradationParamSpec {
   Eigen::Vector3d default_vector = Eigen::Vector3d::Zero();  // kVector3
   std::vector<std::string> choices = {};                     // kChoice; the first is the default
   bool integer = false;  // kNumber: a count, so a whole number
+  // A parameter that applies only with some values of the type's choice
+  // parameter `only_with` (e.g. radius_m with shape sphere or cylinder):
+  // giving it with another value is an error, not silently ignored.
+  std::string only_with = {};
+  std::vector<std::string> only_with_values = {};
 };
 
 // One degradation type (`degradations[i].type`), registered by the module
