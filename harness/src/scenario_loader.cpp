@@ -1411,10 +1411,11 @@ std::vector<DegradationEvent> ReadDegradations(const Value* v, double duration_s
     }
     // A parameter of another shape (or region) would be silently unused.
     for (const DegradationParamSpec& param : spec->params) {
-      const Value* value = m.Find(param.name);
-      if (value == nullptr || param.only_with.empty()) continue;
+      if (param.only_with.empty()) continue;
       const std::string& choice = event.choices.at(param.only_with);
-      if (!Contains(param.only_with_values, choice)) {
+      if (Contains(param.only_with_values, choice)) continue;
+      event.inapplicable.insert(param.name);
+      if (const Value* value = m.Find(param.name)) {
         Fail(*value, m.PathOf(param.name),
              "applies only with " + param.only_with + " " + Join(param.only_with_values, false) + "; this event's " +
                  param.only_with + " is " + choice);
@@ -1828,8 +1829,12 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   for (const DegradationEvent& d : s.degradations) {
     nlohmann::json event = {
         {"type", d.type}, {"name", d.name}, {"from_s", d.from_s}, {"to_s", d.to_s}};
-    for (const auto& [name, value] : d.params) event[name] = value;
-    for (const auto& [name, value] : d.vectors) event[name] = VectorJson(value);
+    for (const auto& [name, value] : d.params) {
+      if (d.inapplicable.count(name) == 0) event[name] = value;
+    }
+    for (const auto& [name, value] : d.vectors) {
+      if (d.inapplicable.count(name) == 0) event[name] = VectorJson(value);
+    }
     for (const auto& [name, value] : d.choices) event[name] = value;
     j["degradations"].push_back(event);
   }

@@ -149,7 +149,7 @@ TEST(ScenarioLidarTest, ResolvedJsonRoundTrips) {
   const Scenario s = Parse(R"(sensors:
   lidar: [{preset: vlp16, columns: 900}, {name: l2, preset: livox_rosette}]
 degradations:
-  - {type: fog, from_s: 1, to_s: 9, visibility_m: 40, wind_mps: [1, 0, 0]}
+  - {type: fog, from_s: 1, to_s: 9, shape: box, visibility_m: 40, wind_mps: [1, 0, 0]}
 )");
   const Scenario again = ParseScenario(ScenarioToJson(s).dump(), "again.json", TheCatalog());
   EXPECT_EQ(ScenarioToJson(again).dump(), ScenarioToJson(s).dump());

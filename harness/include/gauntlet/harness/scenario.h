@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,6 +89,9 @@ struct DegradationEvent {
   std::map<std::string, double> params;           // type-specific numbers, validated
   std::map<std::string, Eigen::Vector3d> vectors;  // type-specific 3-vectors
   std::map<std::string, std::string> choices;      // type-specific named choices
+  // Parameters of another shape or region than the event's (at their
+  // defaults, unused): left out of the resolved configuration.
+  std::set<std::string> inapplicable;
   SourceLocation where;
 };
 
