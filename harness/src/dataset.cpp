@@ -96,6 +96,11 @@ DatasetSpec LoadDatasetSpec(const fs::path& path, const Catalog& catalog) {
   if (!root.IsMap()) throw InputError(Where(file, root), "dataset", "", "must be a map of dataset fields");
   DatasetSpec spec;
   spec.file = file;
+  // A field that must be a single value (not a list or a map).
+  const auto scalar = [&](const YAML::Node& node, const std::string& field) {
+    if (!node.IsScalar()) throw InputError(Where(file, node), field, "", "must be a single value, not a list or a map");
+    return node.as<std::string>();
+  };
   static const std::set<std::string> kKeys = {"gauntlet_dataset", "name", "description", "sequences"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
@@ -104,16 +109,16 @@ DatasetSpec LoadDatasetSpec(const fs::path& path, const Catalog& catalog) {
                        "unknown key (valid: gauntlet_dataset, name, description, sequences)");
     }
   }
-  if (!root["gauntlet_dataset"] || root["gauntlet_dataset"].as<std::string>() != "1") {
+  if (!root["gauntlet_dataset"] || scalar(root["gauntlet_dataset"], "gauntlet_dataset") != "1") {
     throw InputError(Where(file, root["gauntlet_dataset"] ? root["gauntlet_dataset"] : root), "gauntlet_dataset",
-                     root["gauntlet_dataset"] ? root["gauntlet_dataset"].as<std::string>() : "",
+                     root["gauntlet_dataset"] ? scalar(root["gauntlet_dataset"], "gauntlet_dataset") : "",
                      "must be 1 (the dataset schema)");
   }
   if (!root["name"] || !root["name"].IsScalar() || root["name"].as<std::string>().empty()) {
     throw InputError(Where(file, root), "name", "", "a dataset needs a name");
   }
   spec.name = root["name"].as<std::string>();
-  if (root["description"]) spec.description = root["description"].as<std::string>();
+  if (root["description"]) spec.description = scalar(root["description"], "description");
   const YAML::Node seqs = root["sequences"];
   if (!seqs || !seqs.IsSequence() || seqs.size() == 0) {
     throw InputError(Where(file, seqs ? seqs : root), "sequences", "", "must list at least one {scenario, split}");
@@ -133,11 +138,11 @@ DatasetSpec LoadDatasetSpec(const fs::path& path, const Catalog& catalog) {
     entry.where = Where(file, e);
     if (!e["scenario"]) throw InputError(entry.where, at + ".scenario", "", "missing");
     if (!e["split"]) throw InputError(entry.where, at + ".split", "", "missing");
-    entry.split = e["split"].as<std::string>();
+    entry.split = scalar(e["split"], at + ".split");
     if (entry.split != "train" && entry.split != "validation" && entry.split != "test") {
       throw InputError(Where(file, e["split"]), at + ".split", entry.split, "must be train, validation or test");
     }
-    entry.scenario_file = (path.parent_path() / e["scenario"].as<std::string>()).lexically_normal().string();
+    entry.scenario_file = (path.parent_path() / scalar(e["scenario"], at + ".scenario")).lexically_normal().string();
     const Scenario scenario = LoadScenario(entry.scenario_file, catalog);
     if (std::abs(scenario.sensors.imu.rate_hz - li::kSampleRateHz) > 1e-9) {
       throw InputError(Where(file, e["scenario"]), at + ".scenario", entry.scenario_file,
