@@ -154,7 +154,29 @@ json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) 
   }
   const LoadedDataset data = ReadDataset(request.dataset_dir);
   std::vector<std::pair<std::string, li::InertialNetwork>> models;
-  for (const auto& [label, path] : request.models) models.emplace_back(label, li::InertialNetwork::Load(path));
+  json stale = json::object();
+  for (const auto& [label, path] : request.models) {
+    models.emplace_back(label, li::InertialNetwork::Load(path));
+    // A model evaluated on the dataset its card says it was trained on, but
+    // of another generator hash: the data or the weights moved since.
+    const fs::path card_path = ModelCardPath(path);
+    if (!fs::exists(card_path)) continue;
+    json card;
+    try {
+      std::ifstream in(card_path);
+      card = json::parse(in);
+    } catch (const json::exception& e) {
+      throw InputError(card_path.string() + ": the model card of " + path.string() + " is not valid JSON: " + e.what());
+    }
+    const json& trained = card.value("dataset", json::object());
+    if (trained.value("name", "") == data.name && trained.value("generator_hash", "") != data.generator_hash) {
+      const std::string hash = trained.value("generator_hash", "");
+      log::Warn("eval-imu: model " + label + " (" + path.string() + ") was trained on dataset " + data.name +
+                " of generator hash " + hash + "; " + request.dataset_dir.string() + " has hash " +
+                data.generator_hash + ": its figures here are not those of its card (stale weights or data)");
+      stale[label] = hash;
+    }
+  }
   li::SetComputeThreads(1);
   std::map<std::string, std::vector<li::ImuSequence>> train_of;
   for (const auto& s : data.train) train_of[s.platform].push_back(s);
@@ -168,6 +190,8 @@ json EvaluateImuModels(const ImuEvaluationRequest& request, std::string* table) 
   }
   json out;
   out["dataset"] = {{"name", data.name}, {"generator_hash", data.generator_hash}};
+  // Models whose card names this dataset with another generator hash: label -> the card's hash.
+  out["stale_models"] = stale;
   out["sequences"] = json::array();
   std::vector<std::string> labels;
   for (const auto& m : models) labels.push_back(m.first);

@@ -17,8 +17,10 @@
 #include <iterator>
 
 #include "gauntlet/core/error.h"
+#include "gauntlet/estimator/learned_imu/inertial_network.h"
 #include "gauntlet/estimator/learned_imu/training.h"
 #include "gauntlet/harness/dataset.h"
+#include "gauntlet/harness/imu_training.h"
 #include "gauntlet/harness/runner.h"
 #include "gauntlet/harness/scenario_loader.h"
 
@@ -259,6 +261,38 @@ TEST(Training, IsDeterministic) {
   li::Train(a, train, validation, TinyOptions(20));
   li::Train(b, train, validation, TinyOptions(20));
   EXPECT_EQ(a.BaseWeights(), b.BaseWeights());
+}
+
+TEST(EvalImu, FlagsAModelWhoseCardNamesThisDatasetWithAnotherHash) {
+  // eval-imu reads each model's card: trained on this dataset (by name) but
+  // at another generator hash, its figures here are not those of its card.
+  const fs::path p = WriteDataset(
+      "gauntlet_dataset: 1\nname: d\nsequences:\n  - {scenario: s.yaml, split: validation}\n", ScenarioText("s", 1, 3.0));
+  const fs::path dir = p.parent_path();
+  const auto manifest = GenerateDataset(LoadDatasetSpec(p, TheCatalog()), TheCatalog(), dir / "data", {});
+  li::InertialNetwork(TinyNetwork()).Save(dir / "old.pt");
+  std::ofstream(dir / "old.json") << R"({"dataset": {"name": "d", "generator_hash": "0123456789abcdef"}})";
+  li::InertialNetwork(TinyNetwork()).Save(dir / "fresh.pt");
+  std::ofstream(dir / "fresh.json") << nlohmann::json{{"dataset", {{"name", "d"}, {"generator_hash", manifest["generator_hash"]}}}}.dump();
+  li::InertialNetwork(TinyNetwork()).Save(dir / "other.pt");
+  std::ofstream(dir / "other.json") << R"({"dataset": {"name": "another", "generator_hash": "0123456789abcdef"}})";
+  ImuEvaluationRequest request;
+  request.dataset_dir = dir / "data";
+  request.splits = {"validation"};
+  request.models = {{"old", dir / "old.pt"}, {"fresh", dir / "fresh.pt"}, {"other", dir / "other.pt"}};
+  std::string table;
+  const nlohmann::json out = EvaluateImuModels(request, &table);
+  EXPECT_EQ(out["stale_models"], (nlohmann::json{{"old", "0123456789abcdef"}}));
+  // A card that is not JSON is an error naming it.
+  std::ofstream(dir / "old.json") << "{ not json";
+  request.models = {{"old", dir / "old.pt"}};
+  try {
+    EvaluateImuModels(request, &table);
+    ADD_FAILURE() << "an invalid card was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("old.json: the model card of"));
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
