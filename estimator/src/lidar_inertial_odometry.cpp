@@ -346,6 +346,7 @@ void LidarInertialOdometry::AddImage(const CameraFrame& frame) {
   if (!u) return;
   if (u->measured && !u->rejected) vision_information_ += u->information.diagonal().cwiseMax(0.0);
   ++vision_frames_;
+  last_vision_frame_t_ = frame.t;
   vision_inliers_ = u->engine.inliers;
   if (vision_switch_.on()) {
     const Pose X_pred = inertial_.PredictedPose();
@@ -687,7 +688,14 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
   const Vector6d vision_contribution = Contribution(vision_information_, lidar_information);
   if (params_.engine_selection && inertial_.initialised() && map_.num_voxels() > 0) {
     if (auto event = lidar_switch_.Update(t_ref, lidar_contribution.maxCoeff())) events_.push_back(std::move(*event));
-    if (tracker_) {
+    // A scan period in which no frame arrived, while the camera's next
+    // frame is still due (within 1.5 of its periods of the last one), is
+    // no sample: a camera slower than the LiDAR leaves every other period
+    // empty, and those zeros would restart the switch's on-window for ever.
+    // A camera that stops delivering counts as contributing nothing.
+    const bool frame_due = vision_frames_ == 0 && last_vision_frame_t_ &&
+                           t_ref - *last_vision_frame_t_ < 3 * PeriodNs(tracker_ ? tracker_->camera().rate_hz : 0.0) / 2;
+    if (tracker_ && !frame_due) {
       if (auto event = vision_switch_.Update(t_ref, vision_contribution.maxCoeff())) {
         events_.push_back(std::move(*event));
       }

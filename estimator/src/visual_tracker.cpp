@@ -54,14 +54,15 @@ std::vector<ParamSpec> VisualTrackerParamSpecs() {
       {"min_sigma_px", v.min_sigma_px, 0, 10, "floor of a track's position sigma, px"},
       {"disparity_sigma_px", v.disparity_sigma_px, 0.01, 10, "sigma of a stereo disparity, px (landmark depth)"},
       {"keyframe_min_tracked", static_cast<double>(v.keyframe_min_tracked), 6, 2000,
-       "a new keyframe when fewer landmarks than this are tracked", {}, true},
+       "a new keyframe when fewer landmarks than this are tracked", {}, true, "min_inliers"},
       {"fb_max_px", v.fb_max_px, 0.01, 10, "KLT forward-backward gate, px"},
       {"ransac_threshold_px", v.ransac_threshold_px, 0.1, 20, "PnP RANSAC inlier threshold, px"},
       {"min_inliers", static_cast<double>(v.min_inliers), 6, 1000, "fewer PnP inliers: the frame gives no pose", {}, true},
       {"max_innovation_chi2", d.max_innovation_chi2, 1, 1e9,
        "inflate the covariance of a visual pose whose innovation chi^2 (6 dof) exceeds this onto it"},
       {"reject_innovation_chi2", d.reject_innovation_chi2, 1, 1e12,
-       "reject a visual pose whose innovation chi^2 exceeds this and start a new keyframe"},
+       "reject a visual pose whose innovation chi^2 exceeds this and start a new keyframe", {}, false,
+       "max_innovation_chi2"},
   };
 }
 
@@ -85,8 +86,8 @@ VisualTrackerParams VisualTrackerParamsFrom(const ParamMap& m) {
   p.max_innovation_chi2 = Num(m, "max_innovation_chi2");
   p.reject_innovation_chi2 = Num(m, "reject_innovation_chi2");
   if (p.reject_innovation_chi2 < p.max_innovation_chi2) {
-    throw InputError("reject_innovation_chi2 = " + std::to_string(p.reject_innovation_chi2) +
-                     ": must be >= max_innovation_chi2 (" + std::to_string(p.max_innovation_chi2) + ")");
+    throw InputError("reject_innovation_chi2 = " + FormatNumber(p.reject_innovation_chi2) +
+                     ": must be >= max_innovation_chi2 (" + FormatNumber(p.max_innovation_chi2) + ")");
   }
   return p;
 }

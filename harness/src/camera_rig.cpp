@@ -25,14 +25,6 @@ bool Inside(Timestamp t, const std::vector<eval::Interval>& window) {
 
 }  // namespace
 
-std::string DepthStreamName(const std::string& camera) {
-  if (camera.size() > 3 && camera.rfind("cam", 0) == 0 &&
-      std::all_of(camera.begin() + 3, camera.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    return "depth" + camera.substr(3);
-  }
-  return camera + "_depth";
-}
-
 std::vector<Timestamp> FrameStamps(const sensors::CameraConfig& camera, double duration_s) {
   const Timestamp period = PeriodFromRate(camera.rate_hz);
   const auto latency = static_cast<Timestamp>(std::ceil(camera.LatencyS() * 1e9));

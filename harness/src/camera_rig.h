@@ -36,9 +36,6 @@ struct PendingFrame {
   CameraFrame frame;
 };
 
-// The recording folder of a camera's depth: depth<N> for cam<N>, else <name>_depth.
-std::string DepthStreamName(const std::string& camera);
-
 // Frame stamps of a camera: k · period for k ≥ 1 while the frame's delivery
 // (stamp + latency) is within the run.
 std::vector<Timestamp> FrameStamps(const sensors::CameraConfig& camera, double duration_s);

@@ -71,7 +71,8 @@ std::vector<DegradationParamSpec> MediumParams(std::vector<std::string> shapes) 
                {"sphere", "cylinder"}),
       OnlyWith(Number("height_m", 3.0, 1e-3, kBig, "m", "cylinder height"), "shape", {"cylinder"}),
       Number("alpha_per_m", std::nullopt, 0.0, 100.0, "1/m", "extinction coefficient at 550 nm at full density"),
-      Number("visibility_m", std::nullopt, 0.01, kBig, "m",
+      // ln 20 / 0.03 m = 99.9 1/m: the densest medium alpha_per_m allows.
+      Number("visibility_m", std::nullopt, 0.03, kBig, "m",
              "meteorological optical range at full density, ln 20 / alpha"),
       OnlyWith(Number("falloff_m", 0.0, 0.0, kBig, "m", "density rises from 0 at the edge to full this far inside"),
                "shape", volumes),

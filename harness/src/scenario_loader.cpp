@@ -15,6 +15,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
 #include <system_error>
 #include <utility>
@@ -1112,8 +1113,8 @@ sensors::CameraConfig ReadCamera(const Value& v, const std::string& path, const 
   for (const CameraNumberField& field : kCameraNumberFields) {
     if (const Value* value = m.Find(field.key)) field.set(camera, ReadNumber(*value, m.PathOf(field.key), field.range));
   }
-  if (!camera.stereo && m.Find("baseline_m")) {
-    Fail(*m.Find("baseline_m"), m.PathOf("baseline_m"), "applies to stereo cameras only (stereo: true)");
+  for (const char* key : {"baseline_m", "right_name"}) {
+    if (!camera.stereo && m.Find(key)) Fail(*m.Find(key), m.PathOf(key), "applies to stereo cameras only (stereo: true)");
   }
   camera.Validate(v.where, path);
   return camera;
@@ -1151,24 +1152,25 @@ SensorsSpec ReadSensors(const Value* v, const Value& root, double physics_rate_h
     }
   }
   if (const Value* camera = m.Find("camera")) {
-    // Sensor names are unique across the IMU, LiDARs and camera streams.
-    std::map<std::string, SourceLocation> names;
-    names.emplace(sensors.imu.name, SourceLocation{});
-    for (const auto& l : sensors.lidars) names.emplace(l.name, SourceLocation{});
-    const auto claim = [&](const std::string& name, const Value& item, const std::string& path) {
-      const auto [first, inserted] = names.emplace(name, item.where);
-      if (!inserted) {
-        Fail(item, path, "duplicate sensor name " + name +
-                             (first->second.line == 0 ? " (the IMU's or a LiDAR's)"
-                                                      : "; first given at " + Describe(first->second)));
-      }
+    // Sensor names are unique across the IMU, LiDARs and camera streams,
+    // a camera's depth stream (sensors/<name>/ with --record) included.
+    std::map<std::string, std::string> names;  // name -> whose it is
+    names.emplace(sensors.imu.name, "the IMU's");
+    for (const auto& l : sensors.lidars) names.emplace(l.name, "a LiDAR's");
+    const auto claim = [&](const std::string& name, const Value& item, const std::string& path,
+                           const std::string& whose, const std::string& what = "duplicate sensor name ") {
+      const auto [first, inserted] = names.emplace(name, whose);
+      if (!inserted) Fail(item, path, what + name + " (" + first->second + ")");
     };
     int next_index = 0;
     const auto add = [&](const Value& item, const std::string& path) {
       sensors::CameraConfig config =
           ReadCamera(item, path, "cam" + std::to_string(next_index), physics_rate_hz, catalog);
-      claim(config.name, item, path + ".name");
-      if (config.stereo) claim(config.right_name, item, path + ".right_name");
+      const std::string at = " at " + Describe(item.where);
+      claim(config.name, item, path + ".name", "a camera's" + at);
+      if (config.stereo) claim(config.right_name, item, path + ".right_name", "a right camera's" + at);
+      claim(DepthStreamName(config.name), item, path + ".name",
+            "the depth stream of camera " + config.name + at, "its depth stream's name is taken: ");
       next_index += config.stereo ? 2 : 1;
       sensors.cameras.push_back(std::move(config));
     };
@@ -1223,6 +1225,24 @@ estimator::ParamMap ReadParams(const Value* v, const std::string& path,
       }
       params[member.key] = value;
     }
+  }
+  // Rules between two parameters: reported at the one the file sets (this
+  // one when both are), naming both values.
+  for (const estimator::ParamSpec& spec : type.params) {
+    if (spec.at_least.empty()) continue;
+    const double value = std::get<double>(params.at(spec.name));
+    const double bound = std::get<double>(params.at(spec.at_least));
+    if (value >= bound) continue;
+    if (const Value* own = m.Find(spec.name)) {
+      Fail(*own, m.PathOf(spec.name),
+           "must be >= " + spec.at_least + " (" + FormatNumber(bound) + ")");
+    }
+    // Only the other one is set: this one keeps its default (the defaults
+    // themselves keep every rule).
+    const Value* other = m.Find(spec.at_least);
+    if (other == nullptr) throw std::logic_error(type.type + ": defaults break " + spec.name + " >= " + spec.at_least);
+    Fail(*other, m.PathOf(spec.at_least),
+         "must be <= " + spec.name + " (" + FormatNumber(value) + ", its default)");
   }
   return params;
 }
@@ -1721,6 +1741,14 @@ nlohmann::json WindowJson(const eval::Window& window) {
 }
 
 }  // namespace
+
+std::string DepthStreamName(const std::string& camera) {
+  if (camera.size() > 3 && camera.rfind("cam", 0) == 0 &&
+      std::all_of(camera.begin() + 3, camera.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return "depth" + camera.substr(3);
+  }
+  return camera + "_depth";
+}
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file_label,
                        const Catalog& catalog, const LoadOptions& options) {

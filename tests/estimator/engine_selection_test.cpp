@@ -45,7 +45,7 @@ TEST(EngineSwitch, GoesOffAfterAWholeWindowBelowTheThreshold) {
   EXPECT_EQ(events[0].t, FromSeconds(0.1 * 30));
   EXPECT_EQ(events[0].engine, "vision");
   EXPECT_FALSE(events[0].on);
-  EXPECT_EQ(events[0].reason, "contribution at most 0.050 < 0.10 for 3.0 s");
+  EXPECT_EQ(events[0].reason, "contribution at most 0.050 < 0.1 for 3.0 s");
   EXPECT_FALSE(sw.on());
 }
 
@@ -70,7 +70,7 @@ TEST(EngineSwitch, ComesBackOnceItsWouldBeContributionRecovers) {
   EXPECT_EQ(events[0].t, FromSeconds(3.0));
   EXPECT_TRUE(events[1].on);
   EXPECT_EQ(events[1].t, FromSeconds(0.1 * 70));
-  EXPECT_EQ(events[1].reason, "contribution at least 0.300 >= 0.10 for 2.0 s");
+  EXPECT_EQ(events[1].reason, "contribution at least 0.300 >= 0.1 for 2.0 s");
   EXPECT_TRUE(sw.on());
 }
 

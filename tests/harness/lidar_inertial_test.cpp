@@ -7,8 +7,9 @@
 // the obscurant filter, scored with the ground-truth labels, removes the
 // smoke and keeps the walls; the re-acquisition distance follows the path
 // that vision carried alone; the corridor's confidences do not depend on
-// where the world is placed; and the scenario loader rejects a LiDAR
-// estimator without a LiDAR.
+// where the world is placed; vision's switch works with a camera slower than
+// the LiDAR; and the scenario loader rejects a LiDAR estimator without a
+// LiDAR.
 #include <unistd.h>
 
 #include <cmath>
@@ -202,6 +203,46 @@ degradations:
   // 2 needed, at least 4 steps by 7 s, and none in the blackout.
   EXPECT_GE(steps_after_7, 4.0);
   EXPECT_EQ(steps_at_12, steps_after_7);
+}
+
+// Engine selection with a camera slower than the LiDAR: a 5 Hz stereo pair
+// and a 10 Hz VLP-16 leave every other scan period without a frame. Those
+// periods are no sample for vision's switch, so the lights going out
+// (1.5-2.5 s) switch vision off once and their return switches it on again
+// (before, each empty period restarted the on-window and vision stayed off).
+// Bounds: off no sooner than the 0.5 s window after the lights go out and
+// within one more frame period and scan; on no sooner than the window after
+// they return, and within 1.5 s more (auto-exposure settles first: the same
+// drive with a 10 Hz camera comes back 0.9 s after the lights).
+TEST(EngineSelectionTest, VisionComesBackOnWithACameraSlowerThanTheLidar) {
+  const std::string yaml = R"(
+gauntlet: 1
+name: slow_camera_test
+seed: 1
+duration_s: 5
+world: office
+platform: ugv
+route: short_loop
+sensors:
+  imu: {preset: adis16448, rate_hz: 200}
+  lidar: {preset: vlp16, rate_hz: 10}
+  camera: {preset: stereo_640x480, rate_hz: 5}
+estimators:
+  - {name: so, type: super_odometry, params: {engine_off_window_s: 0.5, engine_on_window_s: 0.5, learned_inertial: false}}
+degradations:
+  - {type: darkness, name: lights_out, from_s: 1.5, to_s: 2.5, level: 0}
+)";
+  const reports::RunReport report = RunInline(yaml, "slow_camera");
+  const reports::EstimatorSeedResult& so = report.estimators.front().seeds.front();
+  ASSERT_EQ(so.engine_events.size(), 2u);
+  EXPECT_EQ(so.engine_events[0].engine, "vision");
+  EXPECT_FALSE(so.engine_events[0].on);
+  EXPECT_GE(ToSeconds(so.engine_events[0].t), 2.0);
+  EXPECT_LE(ToSeconds(so.engine_events[0].t), 2.0 + 0.2 + 0.1 + 1e-9);
+  EXPECT_EQ(so.engine_events[1].engine, "vision");
+  EXPECT_TRUE(so.engine_events[1].on);
+  EXPECT_GE(ToSeconds(so.engine_events[1].t), 3.0);
+  EXPECT_LE(ToSeconds(so.engine_events[1].t), 4.5);
 }
 
 // Re-acquisition after vision carried the pose (estimator/src/

@@ -75,6 +75,40 @@ TEST(ScenarioCameraTest, NamesAreUniqueAcrossSensors) {
               HasSubstr("s.yaml:9:11: sensors.camera.name = {preset: mono_640x480}: duplicate sensor name cam0"));
   EXPECT_THAT(ErrorOf("sensors:\n  camera: [{preset: stereo_640x480}, {name: cam1}]\n"),
               HasSubstr("duplicate sensor name cam1"));
+  // A camera's depth stream (sensors/depth0/ for cam0 with --record) is a
+  // name too: another sensor by that name would share its folder.
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: [{preset: mono_640x480}, {preset: mono_640x480, name: depth0}]\n"),
+              HasSubstr("s.yaml:8:36: sensors.camera[1].name = {preset: mono_640x480, name: depth0}: duplicate sensor name depth0 "
+                        "(the depth stream of camera cam0 at 8:12)"));
+  EXPECT_THAT(ErrorOf("sensors:\n  lidar: {name: front_depth}\n  camera: {preset: mono_640x480, name: front}\n"),
+              HasSubstr("sensors.camera.name = {preset: mono_640x480, name: front}: its depth stream's name is taken: "
+                        "front_depth (a LiDAR's)"));
+}
+
+// Rules between two of the visual engine's parameters are checked as the
+// file is read, at the parameter the file sets, naming both values.
+TEST(ScenarioCameraTest, ParameterPairsAreCheckedWhereTheyAreWritten) {
+  const std::string head = "sensors:\n  camera: {preset: stereo_640x480}\nestimators:\n  - {name: v, type: vio, params: {";
+  EXPECT_THAT(ErrorOf(head + "keyframe_min_tracked: 8}}\n"),
+              HasSubstr("s.yaml:10:57: estimators[0].params.keyframe_min_tracked = 8: must be >= min_inliers (12)"));
+  EXPECT_THAT(ErrorOf(head + "min_inliers: 50}}\n"),
+              HasSubstr("s.yaml:10:48: estimators[0].params.min_inliers = 50: must be <= keyframe_min_tracked "
+                        "(40, its default)"));
+  EXPECT_THAT(ErrorOf(head + "reject_innovation_chi2: 10}}\n"),
+              HasSubstr("estimators[0].params.reject_innovation_chi2 = 10: must be >= max_innovation_chi2 (22.5)"));
+  EXPECT_THAT(ErrorOf(head + "max_innovation_chi2: 5000}}\n"),
+              HasSubstr("estimators[0].params.max_innovation_chi2 = 5000: must be <= reject_innovation_chi2 "
+                        "(2000, its default)"));
+  const Scenario s = Parse(head + "min_inliers: 50, keyframe_min_tracked: 50}}\n");
+  EXPECT_EQ(std::get<double>(s.estimators[0].params.at("min_inliers")), 50.0);
+}
+
+TEST(ScenarioCameraTest, StereoKeysOnAMonoCameraAreErrors) {
+  for (const char* key : {"right_name: cam1", "baseline_m: 0.1"}) {
+    EXPECT_THAT(ErrorOf(std::string("sensors:\n  camera: {preset: mono_640x480, ") + key + "}\n"),
+                HasSubstr("applies to stereo cameras only (stereo: true)"))
+        << key;
+  }
 }
 
 TEST(ScenarioCameraTest, VisualEstimatorsNeedAStereoCamera) {

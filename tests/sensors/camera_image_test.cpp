@@ -544,6 +544,9 @@ TEST(Distortion, NoneIsIdentity) {
 
 // ------------------------------------------------------------- glare
 
+// A VGA depth map that hits nothing anywhere.
+std::vector<float> Sky() { return std::vector<float>(640 * 480, std::numeric_limits<float>::infinity()); }
+
 TEST(ApplyGlare, LorentzianAroundTheSourceAndItsGhost) {
   const PinholeIntrinsics k = Vga();
   const double f = FocalPx(k);
@@ -554,7 +557,7 @@ TEST(ApplyGlare, LorentzianAroundTheSourceAndItsGhost) {
   // A lamp 10 m ahead that projects exactly onto pixel (400, 100).
   s.position_W = Eigen::Vector3d((400 - 319.5) / f * 10.0, (100 - 239.5) / f * 10.0, 10.0);
   LinearImage image = Flat(640, 480, 1, 0.0f);
-  ApplyGlare({s}, Pose::Identity(), k, image);
+  ApplyGlare({s}, Pose::Identity(), k, Sky(), MediumState(), kVisibleWavelengthNm, 200.0, image);
   const auto peak = std::max_element(image.v.begin(), image.v.end());
   EXPECT_EQ(peak - image.v.begin(), 100 * 640 + 400);
   // L = I / (1 + (d / r0)²); float sums: 1e-6 relative.
@@ -565,14 +568,14 @@ TEST(ApplyGlare, LorentzianAroundTheSourceAndItsGhost) {
   // The ghost mirrors through the principal point (319.5, 239.5): (239, 379).
   s.ghost_gain = 0.15;
   LinearImage with_ghost = Flat(640, 480, 1, 0.0f);
-  ApplyGlare({s}, Pose::Identity(), k, with_ghost);
+  ApplyGlare({s}, Pose::Identity(), k, Sky(), MediumState(), kVisibleWavelengthNm, 200.0, with_ghost);
   const double d2 = 161.0 * 161.0 + 279.0 * 279.0;  // source to ghost, px²
   EXPECT_NEAR(with_ghost.at(379, 239, 0), 0.15 * 4.0 + 4.0 / (1.0 + d2 / 400.0), kFloatRel);
 
   // Behind the camera: nothing.
   s.position_W.z() = -10.0;
   LinearImage behind = Flat(640, 480, 1, 0.25f);
-  ApplyGlare({s}, Pose::Identity(), k, behind);
+  ApplyGlare({s}, Pose::Identity(), k, Sky(), MediumState(), kVisibleWavelengthNm, 200.0, behind);
   EXPECT_TRUE(std::all_of(behind.v.begin(), behind.v.end(), [](float x) { return x == 0.25f; }));
 }
 
@@ -586,14 +589,57 @@ TEST(ApplyGlare, SunAtInfinityAlongTheAxis) {
   sun.radius_px = 10.0;
   sun.ghost_gain = 0.5;
   LinearImage image = Flat(640, 480, 3, 0.0f);
-  ApplyGlare({sun}, CameraAlongX(), Vga(), image);
+  ApplyGlare({sun}, CameraAlongX(), Vga(), Sky(), MediumState(), kVisibleWavelengthNm, 200.0, image);
   const double expected = (2.0 + 1.0) / (1.0 + 0.5 / 100.0);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(239, 319, c), expected, 3.0 * kFloatRel);
   // Pointing away from the sun: nothing.
   sun.position_W = Eigen::Vector3d(-1.0, 0.0, 0.0);
   LinearImage away = Flat(640, 480, 3, 0.0f);
-  ApplyGlare({sun}, CameraAlongX(), Vga(), away);
+  ApplyGlare({sun}, CameraAlongX(), Vga(), Sky(), MediumState(), kVisibleWavelengthNm, 200.0, away);
   EXPECT_TRUE(std::all_of(away.v.begin(), away.v.end(), [](float x) { return x == 0.0f; }));
+}
+
+// Only a source in view glares: a lamp behind a wall (the depth at its image
+// point nearer than the lamp) and a sun behind any surface give nothing; a
+// lamp in front of the wall does. Fog between the camera and the source
+// dims the glare by exp(-α d), d the distance to the lamp or, for the sun,
+// the far range.
+TEST(ApplyGlare, OnlySourcesInViewThroughTheMedium) {
+  const PinholeIntrinsics k = Vga();
+  const double f = FocalPx(k);
+  GlareSource lamp;
+  lamp.intensity = 4.0;
+  lamp.radius_px = 20.0;
+  lamp.ghost_gain = 0.0;
+  lamp.position_W = Eigen::Vector3d((400 - 319.5) / f * 10.0, (100 - 239.5) / f * 10.0, 10.0);  // z 10 m
+  const auto peak_with = [&](const GlareSource& s, const Pose& X_WC, const std::vector<float>& depth,
+                             const MediumState& medium, int row, int col) {
+    LinearImage image = Flat(640, 480, 1, 0.0f);
+    ApplyGlare({s}, X_WC, k, depth, medium, kVisibleWavelengthNm, 200.0, image);
+    return static_cast<double>(image.at(row, col, 0));
+  };
+  std::vector<float> wall(640 * 480, 8.0f);  // a wall 8 m ahead (z)
+  EXPECT_EQ(peak_with(lamp, Pose::Identity(), wall, MediumState(), 100, 400), 0.0);
+  std::vector<float> far_wall(640 * 480, 12.0f);
+  EXPECT_NEAR(peak_with(lamp, Pose::Identity(), far_wall, MediumState(), 100, 400), 4.0, 4.0 * kFloatRel);
+
+  GlareSource sun;
+  sun.at_infinity = true;
+  sun.position_W = Eigen::Vector3d(1.0, 0.0, 0.0);
+  sun.intensity = 2.0;
+  sun.radius_px = 10.0;
+  sun.ghost_gain = 0.0;
+  std::vector<float> door = Sky();
+  door[static_cast<std::size_t>(240 * 640 + 320)] = 150.0f;  // something 150 m off on the sun's pixel
+  EXPECT_EQ(peak_with(sun, CameraAlongX(), door, MediumState(), 239, 319), 0.0);
+
+  const double alpha = 0.05;  // 1/m at 550 nm
+  const MediumState fog =
+      Medium({Volume(MediumKind::kFog, VolumeShape::kEverywhere, alpha)}).At(FromSeconds(1.0));
+  const double d_lamp = lamp.position_W.norm();
+  EXPECT_NEAR(peak_with(lamp, Pose::Identity(), Sky(), fog, 100, 400), 4.0 * std::exp(-alpha * d_lamp), 1e-5);
+  const double on_axis = 2.0 / (1.0 + 0.5 / 100.0);  // pixel (319, 239), √0.5 px off the source
+  EXPECT_NEAR(peak_with(sun, CameraAlongX(), Sky(), fog, 239, 319), on_axis * std::exp(-alpha * 200.0), 1e-9);
 }
 
 // ------------------------------------------------------------- darkness

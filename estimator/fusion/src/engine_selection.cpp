@@ -69,9 +69,9 @@ std::optional<EngineEvent> EngineSwitch::Update(Timestamp t, double contribution
   event.t = t;
   event.engine = engine_;
   event.on = !on_;
-  event.reason = on_ ? "contribution at most " + Fixed(extreme_, 3) + " < " + Fixed(threshold, 2) + " for " +
+  event.reason = on_ ? "contribution at most " + Fixed(extreme_, 3) + " < " + FormatNumber(threshold) + " for " +
                            Fixed(run_s, 1) + " s"
-                     : "contribution at least " + Fixed(extreme_, 3) + " >= " + Fixed(threshold, 2) + " for " +
+                     : "contribution at least " + Fixed(extreme_, 3) + " >= " + FormatNumber(threshold) + " for " +
                            Fixed(run_s, 1) + " s";
   on_ = !on_;
   since_.reset();

@@ -66,7 +66,7 @@ struct Reprojection {
 };
 
 void Require(bool ok, std::string_view path, const char* field, double value, const char* rule) {
-  if (!ok) throw InputError(std::string(path) + "." + field + " = " + std::to_string(value) + ": " + rule);
+  if (!ok) throw InputError(std::string(path) + "." + field + " = " + FormatNumber(value) + ": " + rule);
 }
 
 }  // namespace
@@ -111,7 +111,7 @@ void VisualOdometryParams::Validate(std::string_view path) const {
   Require(huber_sigmas > 0, path, "huber_sigmas", huber_sigmas, "must be > 0");
   Require(max_refine_iterations >= 1, path, "max_refine_iterations", max_refine_iterations, "must be >= 1");
   Require(keyframe_min_tracked >= min_inliers, path, "keyframe_min_tracked", keyframe_min_tracked,
-          "must be >= min_inliers");
+          ("must be >= min_inliers (" + FormatNumber(min_inliers) + ")").c_str());
 }
 
 std::string_view ToString(VisualStatus status) {
@@ -221,10 +221,13 @@ struct StereoVisualOdometry::Impl {
     const int quota = std::max(1, params.max_features / cells);
     std::vector<int> count(static_cast<std::size_t>(cells), 0);
     std::vector<cv::Point2f> chosen, rest;
+    // With fewer features than cells (quota 1) the first pass stops at the
+    // cap too; otherwise quota × cells ≤ max_features never reaches it.
     for (const cv::Point2f& c : corners) {
       int& n = count[CellOf(c)];
-      (n < quota ? chosen : rest).push_back(c);
-      if (n < quota) ++n;
+      const bool take = n < quota && static_cast<int>(chosen.size()) < params.max_features;
+      (take ? chosen : rest).push_back(c);
+      if (take) ++n;
     }
     for (const cv::Point2f& c : rest) {
       if (static_cast<int>(chosen.size()) >= params.max_features) break;
@@ -375,7 +378,7 @@ VisualOdometryResult StereoVisualOdometry::Process(Timestamp /*t*/, const std::u
       for (std::size_t i : candidates) {
         const cv::Point2f& c = kept_points[i];
         int& n = count[s.CellOf(c)];
-        if (n < quota) {
+        if (n < quota && static_cast<int>(selected.size()) < p.max_selected) {
           selected.push_back(i);
           ++n;
         } else {

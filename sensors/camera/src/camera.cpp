@@ -259,7 +259,9 @@ CameraCapture Camera::Capture(std::int64_t index, Timestamp t_mid, const std::ve
     if (!medium_now.empty()) {
       ApplyHaze(medium_now, X_WC, *s.rays, s.depth, airlight, kVisibleWavelengthNm, rk.zfar_m, s.light);
     }
-    if (!conditions.glare.empty()) ApplyGlare(conditions.glare, X_WC, rk, s.light);
+    if (!conditions.glare.empty()) {
+      ApplyGlare(conditions.glare, X_WC, rk, s.depth, medium_now, kVisibleWavelengthNm, rk.zfar_m, s.light);
+    }
     if (conditions.blackout) std::fill(s.light.v.begin(), s.light.v.end(), 0.0f);
     LinearImage* image = &s.light;
     if (s.distortion) {

@@ -396,8 +396,14 @@ void ApplyHaze(const MediumState& medium, const Pose& X_WC, const PixelRays& ray
 // ---------------------------------------------------------------- glare
 
 void ApplyGlare(const std::vector<GlareSource>& sources, const Pose& X_WC, const PinholeIntrinsics& k,
-                LinearImage& image) {
+                const std::vector<float>& depth_m, const MediumState& medium, double wavelength_nm,
+                double max_range_m, LinearImage& image) {
   if (sources.empty()) return;
+  const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  if (depth_m.size() != pixels) {
+    throw std::invalid_argument("ApplyGlare: depth has " + std::to_string(depth_m.size()) + " values for " +
+                                std::to_string(image.width) + " x " + std::to_string(image.height) + " pixels");
+  }
   const double fx = k.fx(), fy = k.fy(), cx = k.cx(), cy = k.cy();
   const Eigen::Matrix3d R_CW = X_WC.linear().transpose();
   const int channels = image.channels;
@@ -409,11 +415,24 @@ void ApplyGlare(const std::vector<GlareSource>& sources, const Pose& X_WC, const
     const double u = fx * p_C.x() / p_C.z() + cx - 0.5;
     const double v = fy * p_C.y() / p_C.z() + cy - 0.5;
     if (u < -0.5 || u > image.width - 0.5 || v < -0.5 || v > image.height - 0.5) continue;
+    // In view: nothing nearer than the source at its image point (for the
+    // sun: sky there).
+    const int col_s = std::clamp(static_cast<int>(std::lround(u)), 0, image.width - 1);
+    const int row_s = std::clamp(static_cast<int>(std::lround(v)), 0, image.height - 1);
+    const float z_hit = depth_m[static_cast<std::size_t>(row_s) * static_cast<std::size_t>(image.width) +
+                                static_cast<std::size_t>(col_s)];
+    if (std::isfinite(z_hit) && (s.at_infinity || static_cast<double>(z_hit) < p_C.z())) continue;
+    double transmittance = 1.0;
+    if (!medium.empty()) {
+      const double distance = s.at_infinity ? max_range_m : p_C.norm();
+      const Eigen::Vector3d dir_W = X_WC.linear() * p_C.normalized();
+      transmittance = std::exp(-medium.OpticalDepth(X_WC.translation(), dir_W, distance, wavelength_nm));
+    }
     // The ghost mirrors the source through the principal point.
     const float gu = static_cast<float>(2.0 * (cx - 0.5) - u), gv = static_cast<float>(2.0 * (cy - 0.5) - v);
     const float su = static_cast<float>(u), sv = static_cast<float>(v);
-    const float peak = static_cast<float>(s.intensity);
-    const float ghost_peak = static_cast<float>(s.intensity * s.ghost_gain);
+    const float peak = static_cast<float>(s.intensity * transmittance);
+    const float ghost_peak = static_cast<float>(s.intensity * transmittance * s.ghost_gain);
     const float inv_r2 = static_cast<float>(1.0 / (s.radius_px * s.radius_px));
     float* px = image.v.data();
     for (int row = 0; row < image.height; ++row) {

@@ -76,9 +76,10 @@ struct PatternRay {
 
 // A candidate return of one ray.
 struct Return {
-  double range_m = 0.0;
+  double range_m = 0.0;    // measured, with range noise
   double intensity = 0.0;  // measured, before quantisation
   ReturnLabel label = ReturnLabel::kHardTarget;
+  double true_range_m = 0.0;  // without range noise (the point's truth)
 };
 
 // What one ray produced: up to two returns, in output order.
@@ -309,28 +310,48 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   const double p_drop = 1.0 - (1.0 - config.dropout_probability) * (1.0 - occlusion.dropout_probability);
   if (p_drop > 0.0 && dropout.Uniform(id) < p_drop) return out;
 
-  // A cover over the aperture ends the ray at the cover (or, nearer than
-  // the minimum range, gives nothing).
+  // A sensor reports a return only when its measured range lies within
+  // [min_range_m, max_range_m]: the limits apply to the range with its noise.
+  const auto in_range = [&](double measured_m) {
+    return measured_m >= config.min_range_m && measured_m <= config.max_range_m;
+  };
+  double window = 1.0;  // two-way transmission of dirt on the window
+  for (const auto& dirt : occlusion.dirt) {
+    if (dirt.sector.Contains(ray.az_deg, ray.el_deg)) window *= dirt.transmission * dirt.transmission;
+  }
+  // A cover over the aperture ends the ray at the cover unless a target
+  // lies nearer. Its return is shaded as a target facing the sensor: the
+  // window's dirt and the medium in front of it attenuate it, and it must
+  // reach the detection threshold and lie within range (a cover nearer than
+  // the minimum range blocks the ray and gives nothing).
   const LidarOcclusion::Cover* nearest = nullptr;
   for (const auto& c : occlusion.covers) {
     if (c.sector.Contains(ray.az_deg, ray.el_deg) && (nearest == nullptr || c.range_m < nearest->range_m)) {
       nearest = &c;
     }
   }
-  if (nearest != nullptr) {
+  if (nearest != nullptr && !(std::isfinite(hit.distance) && hit.distance < nearest->range_m)) {
     const LidarOcclusion::Cover& cover = *nearest;
-    if (cover.range_m >= config.min_range_m) {
-      const CounterRandom::Pair& n = hard_noise;
-      const double i = config.intensity_scale * cover.reflectivity / (cover.range_m * cover.range_m);
-      out.returns[0] = {cover.range_m + config.range_noise_m * n.first, i + config.receiver_noise * n.second,
-                        ReturnLabel::kSensorCover};
+    double transmittance = 1.0;
+    if (!medium.empty()) {
+      const Eigen::Vector3d dir(hit.dir[0], hit.dir[1], hit.dir[2]);
+      medium.Segments(hit.origin_W, dir, cover.range_m, kLidarWavelengthNm, segments);
+      out.crossed = !segments.empty();
+      double tau = 0.0;
+      for (const auto& seg : segments) tau += seg.alpha * (seg.s1 - seg.s0);
+      transmittance = std::exp(-2.0 * tau);
+    }
+    const CounterRandom::Pair& n = hard_noise;
+    const double i =
+        config.intensity_scale * cover.reflectivity / (cover.range_m * cover.range_m) * transmittance * window;
+    const Return ret{cover.range_m + config.range_noise_m * n.first, i + config.receiver_noise * n.second,
+                     ReturnLabel::kSensorCover, cover.range_m};
+    if (cover.range_m >= config.min_range_m && i > 0.0 && ret.intensity >= config.detection_threshold &&
+        in_range(ret.range_m)) {
+      out.returns[0] = ret;
       out.count = 1;
     }
     return out;
-  }
-  double window = 1.0;  // two-way transmission of dirt on the window
-  for (const auto& dirt : occlusion.dirt) {
-    if (dirt.sector.Contains(ray.az_deg, ray.el_deg)) window *= dirt.transmission * dirt.transmission;
   }
 
   const bool has_target = std::isfinite(hit.distance) && hit.distance <= config.max_range_m;
@@ -358,8 +379,8 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
                      transmittance * window;
     const CounterRandom::Pair& n = hard_noise;
     hard_return = {hit.distance + config.range_noise_m * n.first, i + config.receiver_noise * n.second,
-                   ReturnLabel::kHardTarget};
-    hard_ok = i > 0.0 && hard_return.intensity >= config.detection_threshold;
+                   ReturnLabel::kHardTarget, hit.distance};
+    hard_ok = i > 0.0 && hard_return.intensity >= config.detection_threshold && in_range(hard_return.range_m);
   }
   if (!medium.empty() && !segments.empty()) {
     // The medium's return is integrated only where it can be seen: its noise
@@ -381,8 +402,8 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
       const lidar_internal::SoftReturn soft = medium_model.Evaluate(segments, target_range);
       if (soft.strength > 0.0 && soft.range_m >= config.min_range_m) {
         const double i = config.intensity_scale * soft.strength * window;
-        soft_return = {soft.range_m + medium_sigma_m * n.first, i + noise, ReturnLabel::kMedium};
-        soft_ok = soft_return.intensity >= config.detection_threshold;
+        soft_return = {soft.range_m + medium_sigma_m * n.first, i + noise, ReturnLabel::kMedium, soft.range_m};
+        soft_ok = soft_return.intensity >= config.detection_threshold && in_range(soft_return.range_m);
       }
     }
   }
@@ -559,10 +580,14 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
         const double rho = geom_reflectivity[static_cast<std::size_t>(packet.geom[j])];
         const double i = config.intensity_scale * rho * cos_theta / (distance * distance);
         const double measured = i + config.receiver_noise * intensity_noise[stride * j];
-        if (!(i > 0.0 && measured >= config.detection_threshold)) continue;
+        const double range = distance + config.range_noise_m * range_noise[stride * j];
+        if (!(i > 0.0 && measured >= config.detection_threshold && range >= config.min_range_m &&
+              range <= config.max_range_m)) {
+          continue;
+        }
         const float normal_W[3] = {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]};
-        emit(rays[j], distance + config.range_noise_m * range_noise[stride * j], measured,
-             ReturnLabel::kHardTarget, 0, distance, pose_R_WS[lane_pose[j]], normal_W);
+        emit(rays[j], range, measured, ReturnLabel::kHardTarget, 0, distance, pose_R_WS[lane_pose[j]],
+             normal_W);
         ++stats.hard_returns;
         ++stats.points;
       }
@@ -584,7 +609,7 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
         const Return& ret = result.returns[k];
         const bool is_hard = ret.label == ReturnLabel::kHardTarget;
         emit(rays[j], ret.range_m, ret.intensity, ret.label, k,
-             is_hard ? cast.distance : static_cast<float>(ret.range_m), pose_R_WS[lane_pose[j]],
+             is_hard ? cast.distance : static_cast<float>(ret.true_range_m), pose_R_WS[lane_pose[j]],
              is_hard ? cast.normal : nullptr);
         hard |= ret.label == ReturnLabel::kHardTarget;
         soft |= ret.label == ReturnLabel::kMedium;

@@ -124,6 +124,10 @@ struct ParamSpec {
   // A numeric parameter that counts something: the scenario loader rejects
   // a value that is not a whole number (2.5 iterations) rather than round it.
   bool integer = false;
+  // A numeric parameter that must be at least another numeric parameter of
+  // the same type (named here), whether either is set or left at its
+  // default; the scenario loader checks it and names both values.
+  std::string at_least = {};
 };
 
 // One registered estimator type.

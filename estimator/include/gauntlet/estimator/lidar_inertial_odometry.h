@@ -254,6 +254,10 @@ class LidarInertialOdometry final : public Estimator {
   Vector6d vision_information_ = Vector6d::Zero();  // diagonal, summed over the frames
   int vision_frames_ = 0;
   int vision_applied_ = 0;
+  // Time of the last camera frame the tracker measured (none before it): a
+  // scan period without a frame is no sample for vision's switch while the
+  // next frame is still due (a camera slower than the LiDAR).
+  std::optional<Timestamp> last_vision_frame_t_;
   // Distance driven since the LiDAR was last applied over scan periods in
   // which vision was (re-acquisition), m; the position at the last scan
   // (none before the first).

@@ -71,6 +71,10 @@ struct SensorsSpec {
   std::vector<sensors::CameraConfig> cameras;  // `sensors.camera`: none, one (a map) or a list
 };
 
+// The stream (recording folder) of a camera's depth: depth<N> for cam<N>,
+// else <name>_depth. Sensor names must not collide with it.
+std::string DepthStreamName(const std::string& camera);
+
 struct EstimatorSpec {
   std::string name;  // unique instance name
   std::string type;  // a factory type

@@ -97,10 +97,14 @@ void ApplyHaze(const MediumState& medium, const Pose& X_WC, const PixelRays& ray
                double max_range_m, LinearImage& image, std::vector<float>* transmittance = nullptr);
 
 // A bright source (a lamp, the sun through a door): when it projects inside
-// the image (z_C > 0), it adds veiling glare L = intensity / (1 + (d/r0)^2)
-// at pixel distance d from its image point, r0 = `radius_px`, and a fainter
-// ghost (lens flare) mirrored through the principal point with `ghost_gain`.
-// A source at infinity uses `position_W` as a direction.
+// the image (z_C > 0) and is in view, it adds veiling glare
+// L = intensity T / (1 + (d/r0)^2) at pixel distance d from its image point,
+// r0 = `radius_px`, and a fainter ghost (lens flare) mirrored through the
+// principal point with `ghost_gain`. In view: the depth at its image point
+// (z per pixel, non-finite where nothing was hit) is no nearer than the
+// source, and a source at infinity (`position_W` a direction) shows sky
+// there. T = exp(-optical depth) of the medium between the camera and the
+// source (out to max_range_m for a source at infinity).
 struct GlareSource {
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
   bool at_infinity = false;
@@ -109,7 +113,8 @@ struct GlareSource {
   double ghost_gain = 0.15;  // ghost's peak relative to the source's
 };
 void ApplyGlare(const std::vector<GlareSource>& sources, const Pose& X_WC, const PinholeIntrinsics& k,
-                LinearImage& image);
+                const std::vector<float>& depth_m, const MediumState& medium, double wavelength_nm,
+                double max_range_m, LinearImage& image);
 
 // Radial-tangential (Brown-Conrady, OpenCV's order k1 k2 p1 p2 k3) lens
 // distortion of normalised coordinates (x, y) = (X/Z, Y/Z):
