@@ -205,7 +205,8 @@ std::optional<VisualUpdate> VisualTracker::AddImage(const CameraFrame& frame, co
   u.chi2 = innovation.dot(Eigen::LDLT<Matrix6d>(Symmetric(prior.covariance + covariance)).solve(innovation));
   u.inflation = std::max(1.0, u.chi2 / params_.max_innovation_chi2);
   u.information = information / u.inflation;
-  u.rejected = u.chi2 > params_.reject_innovation_chi2;
+  // A χ² that is not a number (a broken covariance) is no measurement.
+  u.rejected = !(u.chi2 <= params_.reject_innovation_chi2);
   return u;
 }
 

@@ -475,7 +475,9 @@ std::map<std::string, double> ComputeMetrics(const GroundTruthTrajectory& truth,
   for (std::size_t k = 0; k < n; ++k) {
     const std::optional<Matrix6d>& covariance =
         estimate[pairs.matches[k].estimate_index].covariance;
-    if (!covariance) continue;
+    // A covariance with a NaN or infinite entry carries no information (and
+    // Eigen's LLT does not report NaN as a failure).
+    if (!covariance || !covariance->allFinite()) continue;
     const Eigen::LLT<Matrix6d> llt(*covariance);
     if (llt.info() != Eigen::Success) continue;  // not positive definite: no information
     const Pose& P = pairs.P(k);

@@ -111,12 +111,15 @@ std::string CheckMedium(const DegradationEvent& event) {
 }
 
 std::string CheckSector(const DegradationEvent& event) {
-  if (event.params.at("el_to_deg") <= event.params.at("el_from_deg")) {
-    return "el_to_deg must be > el_from_deg";
+  const double el_from = event.params.at("el_from_deg"), el_to = event.params.at("el_to_deg");
+  if (el_to <= el_from) {
+    return "el_to_deg = " + FormatNumber(el_to) + " must be > el_from_deg = " + FormatNumber(el_from);
   }
-  const double span = event.params.at("az_to_deg") - event.params.at("az_from_deg");
+  const double az_from = event.params.at("az_from_deg"), az_to = event.params.at("az_to_deg");
+  const double span = az_to - az_from;
   if (std::remainder(span, 360.0) == 0.0 && span != 360.0) {
-    return "az_to_deg must differ from az_from_deg (mod 360); the whole circle is -180 to 180";
+    return "az_to_deg = " + FormatNumber(az_to) + " must differ from az_from_deg = " + FormatNumber(az_from) +
+           " (mod 360); the whole circle is -180 to 180";
   }
   return "";
 }

@@ -1116,7 +1116,25 @@ sensors::CameraConfig ReadCamera(const Value& v, const std::string& path, const 
   for (const char* key : {"baseline_m", "right_name"}) {
     if (!camera.stereo && m.Find(key)) Fail(*m.Find(key), m.PathOf(key), "applies to stereo cameras only (stereo: true)");
   }
-  camera.Validate(v.where, path);
+  // Rules between fields are reported where the file writes the field
+  // they name ("exposure.max_exposure_ms" under `exposure`), else at the
+  // camera.
+  camera.ValidateFields(
+      [&](std::string_view field) {
+        const Value* at = &v;
+        std::string_view rest = field;
+        while (!rest.empty() && at->type == Value::Type::kMap) {
+          const std::size_t dot = rest.find('.');
+          const std::string_view key = rest.substr(0, dot);
+          const auto member = std::find_if(at->members.begin(), at->members.end(),
+                                           [&](const Member& mm) { return mm.key == key; });
+          if (member == at->members.end()) break;
+          at = &member->value;
+          rest = dot == std::string_view::npos ? std::string_view() : rest.substr(dot + 1);
+        }
+        return at->where;
+      },
+      path);
   return camera;
 }
 

@@ -1,12 +1,13 @@
 gauntlet: 1
 name: glare_office_ugv
 description: >
-  Sun through the far door: a wheeled robot drives east along the office's
-  main corridor into a low sun (at infinity, 4.6° above the horizon,
-  straight ahead) from 4 s to 9 s. The veiling glare floods the middle of
-  the frame, auto-exposure turns down to hold the mean, and the rest of
-  the scene sinks into the dark: most corners go. They come back when the
-  sun is gone.
+  A work lamp down the corridor: a wheeled robot drives east along the
+  office's main corridor towards a bright lamp standing in it 20 m ahead
+  (at x = 4 m, 0.6 m up, nearly straight ahead), switched on from 4 s to
+  9 s. The veiling glare floods the middle of the frame, auto-exposure
+  turns down to hold the mean, and the rest of the scene sinks into the
+  dark: most corners go. They come back when the lamp is off. (The office
+  is closed: a sun outside it is behind a wall and gives no glare.)
 seed: 1
 seeds: 1
 duration_s: 14
@@ -19,14 +20,14 @@ sensors:
 estimators:
   - {name: dr, type: imu_dead_reckoning}
 degradations:
-  - {type: glare, name: sun_ahead, from_s: 4, to_s: 9, source: sun, position_m: [1, 0, 0.08], intensity: 30, radius_px: 20}
+  - {type: glare, name: lamp_ahead, from_s: 4, to_s: 9, source: point, position_m: [4, 0, 0.6], intensity: 30, radius_px: 20}
 expect:
   # Clear: measured 240.5 corners per frame.
   - {metric: camera_corners, min: 200, window: {from_s: 0, to_s: 4}}
-  # Glare (after auto-exposure's first half second): measured 27.6.
+  # Glare (after auto-exposure's first half second): measured 25.3.
   - {metric: camera_corners, max: 60, window: {from_s: 4.5, to_s: 9}}
-  # Auto-exposure holds the mean grey level (measured 101.8 before, 105.7 in
-  # glare) while the contrast of the scene falls (50.9 to 45.7).
+  # Auto-exposure holds the mean grey level (measured 105.8 in glare) while
+  # the contrast of the scene falls.
   - {metric: camera_mean_intensity, min: 90, window: {from_s: 4.5, to_s: 9}}
   - {metric: camera_mean_intensity, max: 120, window: {from_s: 4.5, to_s: 9}}
   # Recovered: measured 257.3.

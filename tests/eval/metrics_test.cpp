@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <functional>
 #include <numbers>
 #include <string>
@@ -386,6 +387,21 @@ TEST(NeesTest, TranslationErrorInTheEstimatesAxesNotTheTwistsOnes) {
   }
   const auto m = ComputeMetrics(run.truth, run.estimate, {});
   EXPECT_NEAR(m.at("nees"), 2.0, 1e-12);
+}
+
+// A pose whose covariance holds a NaN or an infinity is left out of the
+// mean (it states no information), as one that is not positive definite.
+TEST(NeesTest, SkipsCovariancesThatAreNotFinite) {
+  TestRun run = MakeRun(4, [](std::size_t) { return Pose::Identity(); }, [](std::size_t) { return Pose::Identity(); });
+  for (std::size_t k = 0; k < 4; ++k) {
+    run.truth[k].X_WB = MakePose(Eigen::Quaterniond::Identity(), Eigen::Vector3d(2.0, 0.0, 0.0));
+    run.estimate[k].covariance = Matrix6d::Identity();  // e = [2, 0, ...]: NEES 4
+  }
+  (*run.estimate[1].covariance)(3, 3) = std::numeric_limits<double>::quiet_NaN();
+  (*run.estimate[2].covariance)(0, 0) = std::numeric_limits<double>::infinity();
+  const auto m = ComputeMetrics(run.truth, run.estimate, {});
+  EXPECT_EQ(m.at("nees_count"), 2.0);
+  EXPECT_NEAR(m.at("nees"), 4.0, 1e-12);
 }
 
 TEST(NeesTest, NaNWithoutCovariance) {

@@ -187,7 +187,11 @@ TEST(ScenarioCameraTest, ErrorsNameFileLineFieldValueAndRule) {
   EXPECT_THAT(ErrorOf("sensors:\n  camera: {baseline_m: 0.1}\n"),
               HasSubstr("sensors.camera.baseline_m = 0.1: applies to stereo cameras only"));
   EXPECT_THAT(ErrorOf("sensors:\n  camera: {exposure: {max_exposure_ms: 80}}\n"),
-              HasSubstr("s.yaml:8:11: sensors.camera.exposure.max_exposure_ms = 80: must fit in the frame period (50 ms)"));
+              HasSubstr("s.yaml:8:40: sensors.camera.exposure.max_exposure_ms = 80: must fit in the frame period (50 ms)"));
+  // A rule between fields is reported at the field it names, with the other
+  // value.
+  EXPECT_THAT(ErrorOf("sensors:\n  camera: {preset: mono_640x480,\n    rolling_shutter_bands: 600}\n"),
+              HasSubstr("s.yaml:9:28: sensors.camera.rolling_shutter_bands = 600: must be in [2, height = 480]"));
   EXPECT_THAT(ErrorOf("sensors:\n  camera: {exposure: {mode: manual}}\n"),
               HasSubstr("sensors.camera.exposure.mode = manual: must be auto or fixed"));
   EXPECT_THAT(ErrorOf("sensors:\n  camera: {shutter: rolling}\n"), HasSubstr("sensors.camera.shutter"));

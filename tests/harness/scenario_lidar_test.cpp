@@ -116,9 +116,9 @@ TEST(ScenarioLidarTest, DegradationRulesAreChecked) {
   EXPECT_THAT(ErrorOf("degradations:\n  - {type: smoke, from_s: 0, to_s: 5, alpha_per_m: 1, ramp_in_s: 3, ramp_out_s: 3}\n"),
               HasSubstr("ramp_in_s + ramp_out_s"));
   EXPECT_THAT(ErrorOf("degradations:\n  - {type: lidar_mask, from_s: 0, to_s: 5, el_from_deg: 10, el_to_deg: 0}\n"),
-              HasSubstr("el_to_deg must be > el_from_deg"));
+              HasSubstr("el_to_deg = 0 must be > el_from_deg = 10"));
   EXPECT_THAT(ErrorOf("degradations:\n  - {type: lidar_mask, from_s: 0, to_s: 5, az_from_deg: 30, az_to_deg: 30}\n"),
-              HasSubstr("az_to_deg must differ from az_from_deg"));
+              HasSubstr("az_to_deg = 30 must differ from az_from_deg = 30 (mod 360)"));
   EXPECT_THAT(ErrorOf("degradations:\n  - {type: lidar_dirt, from_s: 0, to_s: 5}\n"),
               HasSubstr("s.yaml:8:5: degradations[0].transmission: is required by degradation type lidar_dirt"));
 }

@@ -310,11 +310,11 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   const double p_drop = 1.0 - (1.0 - config.dropout_probability) * (1.0 - occlusion.dropout_probability);
   if (p_drop > 0.0 && dropout.Uniform(id) < p_drop) return out;
 
-  // A sensor reports a return only when its measured range lies within
-  // [min_range_m, max_range_m]: the limits apply to the range with its noise.
-  const auto in_range = [&](double measured_m) {
-    return measured_m >= config.min_range_m && measured_m <= config.max_range_m;
-  };
+  // A return whose measured range (with its noise) falls below the minimum
+  // range is not reported, as a driver drops it; this also keeps a noisy
+  // near return from landing behind the sensor. The maximum range bounds
+  // the true distance (a detection limit), as the ray cast does.
+  const auto in_range = [&](double measured_m) { return measured_m >= config.min_range_m; };
   double window = 1.0;  // two-way transmission of dirt on the window
   for (const auto& dirt : occlusion.dirt) {
     if (dirt.sector.Contains(ray.az_deg, ray.el_deg)) window *= dirt.transmission * dirt.transmission;
@@ -581,8 +581,7 @@ void Lidar::Impl::CastBlock(std::int64_t index, int block, Timestamp t_start,
         const double i = config.intensity_scale * rho * cos_theta / (distance * distance);
         const double measured = i + config.receiver_noise * intensity_noise[stride * j];
         const double range = distance + config.range_noise_m * range_noise[stride * j];
-        if (!(i > 0.0 && measured >= config.detection_threshold && range >= config.min_range_m &&
-              range <= config.max_range_m)) {
+        if (!(i > 0.0 && measured >= config.detection_threshold && range >= config.min_range_m)) {
           continue;
         }
         const float normal_W[3] = {packet.normal_x[j], packet.normal_y[j], packet.normal_z[j]};

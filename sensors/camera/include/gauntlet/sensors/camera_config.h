@@ -11,6 +11,7 @@
 // The right camera of a stereo pair sits `baseline_m` along +x_C of the left.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,6 +64,11 @@ struct CameraConfig {
   double LatencyS() const;
   // Throws InputError("file:line:col: <path>.<field> = value: rule").
   void Validate(const SourceLocation& where = {}, std::string_view path = "sensors.camera") const;
+  // The same, with each field's own location: `at` maps a field's path under
+  // the camera ("rate_hz", "exposure.max_exposure_ms", "distortion") to where
+  // the file writes it (the camera's own location when the file does not).
+  using FieldLocator = std::function<SourceLocation(std::string_view field)>;
+  void ValidateFields(const FieldLocator& at, std::string_view path) const;
 };
 
 // The left camera's frame C in its mount site's frame (the rotation of the
