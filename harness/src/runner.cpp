@@ -1002,6 +1002,7 @@ Catalog BuildCatalog() {
     const sim::WorldInfo info = sim::LoadWorldInfo(name);
     WorldInfo& w = catalog.worlds[name];
     for (const auto& z : info.zones) w.zones.push_back(z.name);
+    w.materials = info.materials;
     for (const auto& r : info.routes) {
       RouteInfo& route = w.routes[r.name];
       route.platforms = r.platforms;
@@ -1010,6 +1011,9 @@ Catalog BuildCatalog() {
     }
   }
   catalog.platforms = sim::PlatformNames();
+  for (const auto& platform : catalog.platforms) {
+    catalog.platform_materials[platform] = sim::MjcfMaterialNames(sim::PlatformMjcfPath(platform));
+  }
   for (const auto& preset : sensors::ImuPresetNames()) {
     catalog.imu_presets[preset] = *sensors::FindImuPreset(preset);
   }

@@ -911,7 +911,8 @@ std::string ReturnModeName(sensors::ReturnMode mode) {
 
 // A LiDAR: its preset, then the fields written over it.
 sensors::LidarConfig ReadLidar(const Value& v, const std::string& path, const std::string& default_name,
-                               double physics_rate_hz, const Catalog& catalog) {
+                               double physics_rate_hz, const Catalog& catalog,
+                               const std::vector<std::string>& materials) {
   const MapView m(v, path, "must be a map of LiDAR fields, or a list of them");
   std::vector<std::string> keys = {"name", "preset", "mount", "rate_hz", "elevations_deg", "columns",
                                    "return_mode", "reflectivity"};
@@ -965,6 +966,24 @@ sensors::LidarConfig ReadLidar(const Value& v, const std::string& path, const st
     const MapView r(*table, m.PathOf("reflectivity"), "must be a map of material kind to reflectivity");
     for (const Member& member : table->members) {
       lidar.reflectivity[member.key] = ReadNumber(member.value, r.PathOf(member.key), Closed(0.0, 1.0));
+      // A kind names the materials whose name is it or ends in _<kind>. One
+      // that is neither the preset's (the bundled worlds' kinds) nor any
+      // material's here would be ignored: a misspelt kind.
+      const std::string suffix = "_" + member.key;
+      const bool known = found->second.reflectivity.count(member.key) > 0;
+      const bool used = known || std::any_of(materials.begin(), materials.end(), [&](const std::string& name) {
+        return name == member.key ||
+               (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0);
+      });
+      if (!used) {
+        std::vector<std::string> kinds;
+        for (const std::string& name : materials) kinds.push_back(name.substr(name.rfind('_') + 1));
+        std::sort(kinds.begin(), kinds.end());
+        kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
+        throw InputError(member.key_where, r.PathOf(member.key), Show(member.value),
+                         "not a kind of the preset's table, and no material of the world or the platform is of it "
+                         "(its name is it or ends in " + suffix + "); kinds here: " + Join(kinds, false));
+      }
     }
   }
   for (const LidarNumberField& field : kLidarNumberFields) {
@@ -1139,7 +1158,7 @@ sensors::CameraConfig ReadCamera(const Value& v, const std::string& path, const 
 }
 
 SensorsSpec ReadSensors(const Value* v, const Value& root, double physics_rate_hz,
-                        const Catalog& catalog) {
+                        const Catalog& catalog, const std::vector<std::string>& materials) {
   Value empty;
   empty.type = Value::Type::kMap;
   empty.where = v ? v->where : root.where;
@@ -1152,7 +1171,7 @@ SensorsSpec ReadSensors(const Value* v, const Value& root, double physics_rate_h
     // One LiDAR as a map, several as a list of maps.
     std::map<std::string, SourceLocation> names;
     const auto add = [&](const Value& item, const std::string& path, const std::string& default_name) {
-      sensors::LidarConfig config = ReadLidar(item, path, default_name, physics_rate_hz, catalog);
+      sensors::LidarConfig config = ReadLidar(item, path, default_name, physics_rate_hz, catalog, materials);
       const auto [first, inserted] = names.emplace(config.name, item.where);
       if (!inserted || config.name == sensors.imu.name) {
         Fail(item, path + ".name",
@@ -1668,7 +1687,12 @@ Scenario ReadScenario(const Value& root, const Catalog& catalog) {
   s.world = ReadWorld(m.Require("world"), catalog);
   s.platform = ReadPlatform(m.Require("platform"), catalog);
   s.route = ReadRoute(m.Require("route"), s.world, s.platform, catalog);
-  s.sensors = ReadSensors(m.Find("sensors"), root, s.physics_rate_hz, catalog);
+  // The material names the LiDAR can hit: the world's and the platform's.
+  std::vector<std::string> materials = catalog.worlds.at(s.world.name).materials;
+  if (const auto it = catalog.platform_materials.find(s.platform); it != catalog.platform_materials.end()) {
+    materials.insert(materials.end(), it->second.begin(), it->second.end());
+  }
+  s.sensors = ReadSensors(m.Find("sensors"), root, s.physics_rate_hz, catalog, materials);
   s.estimators = ReadEstimators(m.Find("estimators"), root, s.sensors, catalog);
   s.degradations = ReadDegradations(m.Find("degradations"), s.duration_s, catalog);
   s.expect = ReadExpect(m.Find("expect"), s, catalog);

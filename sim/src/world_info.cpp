@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
@@ -61,6 +64,26 @@ std::vector<std::string> WorldNames() {
 
 std::vector<std::string> PlatformNames() { return {"atv", "handheld", "quadrotor", "quadruped", "ugv"}; }
 
+std::vector<std::string> MjcfMaterialNames(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the model file");
+  std::stringstream text;
+  text << in.rdbuf();
+  // The bundled models are generated with one attribute list per element
+  // and names in double quotes: <material name="office_drywall" .../>.
+  static const std::regex kMaterial(R"re(<material\b[^>]*\bname="([^"]+)")re");
+  std::vector<std::string> names;
+  const std::string s = text.str();
+  for (auto it = std::sregex_iterator(s.begin(), s.end(), kMaterial); it != std::sregex_iterator(); ++it) {
+    names.push_back((*it)[1].str());
+  }
+  return names;
+}
+
+std::string PlatformMjcfPath(const std::string& platform) {
+  return (fs::path(SourceRoot()) / "assets" / "platforms" / (platform + ".xml")).string();
+}
+
 WorldInfo LoadWorldInfo(const std::string& name) {
   const auto names = WorldNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
@@ -73,6 +96,7 @@ WorldInfo LoadWorldInfo(const std::string& name) {
   WorldInfo info;
   info.name = name;
   info.mjcf_path = (dir / (name + ".xml")).string();
+  info.materials = MjcfMaterialNames(info.mjcf_path);
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);

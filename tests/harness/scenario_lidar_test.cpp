@@ -79,6 +79,17 @@ TEST(ScenarioLidarTest, ErrorsNameFileLineFieldValueAndRule) {
               HasSubstr("sensors.lidar.rosette_points_per_s = 30000000000: at most 4,000,000 points per scan"));
   EXPECT_THAT(ErrorOf("sensors:\n  lidar: {reflectivity: {wood: 2}}\n"),
               HasSubstr("sensors.lidar.reflectivity.wood = 2: must be in [0, 1]"));
+  // A kind that is neither the preset's nor any material's of the world or
+  // the platform would be ignored.
+  EXPECT_THAT(ErrorOf("sensors:\n  lidar: {reflectivity: {drywal: 0.1}}\n"),
+              HasSubstr("s.yaml:8:26: sensors.lidar.reflectivity.drywal = 0.1: not a kind of the preset's table, and "
+                        "no material of the world or the platform is of it (its name is it or ends in _drywal); "
+                        "kinds here: body, concrete, drywall, target, tire"));
+  // A material's full name and the platform's own materials are kinds too,
+  // and so is any kind of the preset's table (the bundled worlds' kinds).
+  const Scenario s = Parse("sensors:\n  lidar: {reflectivity: {calibration_box_target: 0.2, tire: 0.1, bark: 0.4}}\n");
+  EXPECT_EQ(s.sensors.lidars[0].reflectivity.at("calibration_box_target"), 0.2);
+  EXPECT_EQ(s.sensors.lidars[0].reflectivity.at("tire"), 0.1);
 }
 
 TEST(ScenarioLidarTest, SmokeEventCarriesVectorsAndChoices) {

@@ -45,7 +45,7 @@ Catalog TestCatalog() {
   office.routes["hall"] = hall;
   c.worlds["office"] = office;
   c.worlds["calibration_box"] = WorldInfo{};
-  c.worlds["tunnel"] = WorldInfo{{"portal"}, {}};
+  c.worlds["tunnel"] = WorldInfo{{"portal"}, {}, {}};
   c.platforms = {"wheeled", "quadruped", "drone"};
 
   sensors::ImuNoiseParams adis;  // DESIGN §3 table

@@ -38,6 +38,7 @@ struct RouteInfo {
 struct WorldInfo {
   std::vector<std::string> zones;           // zone names (`window: {in_zone: ...}`)
   std::map<std::string, RouteInfo> routes;  // route name -> route
+  std::vector<std::string> materials;       // its MJCF's material names (LiDAR reflectivity kinds)
 };
 
 // One parameter of a degradation type: a number, a 3-vector [x, y, z] or a
@@ -80,6 +81,7 @@ struct DegradationTypeSpec {
 struct Catalog {
   std::map<std::string, WorldInfo> worlds;                     // world name -> world
   std::vector<std::string> platforms;                          // platform names
+  std::map<std::string, std::vector<std::string>> platform_materials;  // platform -> its MJCF's material names
   std::map<std::string, sensors::ImuNoiseParams> imu_presets;  // preset id -> values
   std::map<std::string, sensors::LidarConfig> lidar_presets;   // preset id -> config
   std::map<std::string, sensors::CameraConfig> camera_presets;  // preset id -> config

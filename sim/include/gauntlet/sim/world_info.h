@@ -39,6 +39,7 @@ struct WorldInfo {
   Eigen::Vector3d bounds_max = Eigen::Vector3d::Zero();  // m, asset frame
   std::vector<Zone> zones;
   std::vector<NamedRoute> routes;
+  std::vector<std::string> materials;  // material names of the MJCF, in file order
 };
 
 // Root of assets/ and scenarios/: $GAUNTLET_ROOT when set, else the source tree.
@@ -54,5 +55,13 @@ WorldInfo LoadWorldInfo(const std::string& name);
 
 // Names of the platforms, sorted.
 std::vector<std::string> PlatformNames();
+
+// The `name` of every <material> element of an MJCF file, in file order
+// (assets/worlds/<name>.xml, assets/platforms/<name>.xml). Throws InputError
+// when the file cannot be read.
+std::vector<std::string> MjcfMaterialNames(const std::string& path);
+
+// assets/platforms/<platform>.xml.
+std::string PlatformMjcfPath(const std::string& platform);
 
 }  // namespace gauntlet::sim
