@@ -185,6 +185,24 @@ TEST(StereoVisualOdometry, ExposureCompensationKeepsTracksThroughAnExposureChang
   EXPECT_LT(e.tail<3>().norm(), 1e-3) << e.transpose();
 }
 
+// The caps hold below the grid's 48 cells too, where the spread pass takes
+// one feature a cell: the room offers hundreds of corners and tracks.
+TEST(StereoVisualOdometry, FeatureCapsHoldBelowTheGridSize) {
+  VisualOdometryParams p;
+  p.max_features = 20;
+  p.max_selected = 12;
+  p.keyframe_min_tracked = 12;
+  StereoVisualOdometry vo(Rig(), p);
+  const Pair a = RenderPair(Pose::Identity());
+  const VisualOdometryResult first = vo.Process(0, a.left.data(), a.right.data(), std::nullopt);
+  EXPECT_GT(first.detected, 20);  // 4 × max_features corners are asked for: the cap binds
+  EXPECT_LE(first.stereo_matched, 20);
+  const Pair b = RenderPair(Motion());
+  const VisualOdometryResult r = vo.Process(100'000'000, b.left.data(), b.right.data(), std::nullopt);
+  EXPECT_GT(r.tracked, 0);
+  EXPECT_LE(r.selected, 12);
+}
+
 TEST(StereoVisualOdometry, ATexturelessRoomGivesNoPose) {
   StereoVisualOdometry vo(Rig(), VisualOdometryParams{});
   const Pair a = RenderPair(Pose::Identity(), 1.0, false);

@@ -592,6 +592,111 @@ TEST(LidarTest, SensorSideOcclusion) {
   EXPECT_NEAR(kept, 0.7 * n, 4.0 * std::sqrt(n * 0.3 * 0.7));
 }
 
+// A cover is shaded as a target facing the sensor, i = K ρ / R² × T² × w:
+// - one of reflectivity 0 blocks its rays and returns nothing;
+// - one at 4 m over the left quarter, where the wall (y = 3 m) lies 3-4.24 m
+//   away, returns only on the rays whose wall is farther than 4 m; the
+//   nearer wall returns on the others (RoomHit);
+// - at 0.8 m with ρ = 0.01: 12000 × 0.01 / 0.64 = 187.5 counts; dirt of
+//   one-way transmission 0.5 takes it to a quarter, and dust of α = 0.3/m
+//   everywhere by exp(−2 × 0.3 × 0.8), the ray's two-way path to the cover.
+// Counts are quantised to whole numbers: within 0.5 + 1e-6.
+TEST(LidarTest, CoversAreShadedAndDetectedLikeTargets) {
+  LidarConfig config = Quiet();
+  config.intensity_scale = 12000.0;
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 2);
+  const auto motion = Motion(lidar.period(), kCentre);
+  const LidarSector left{45.2, 135.2, -90.0, 90.0};
+  const auto in_left = [&](const LidarPoint& p) {
+    const double az = std::atan2(p.y, p.x) * 180.0 / std::numbers::pi;
+    return az >= 45.2 && az <= 135.2;
+  };
+  const LabeledScan clear = lidar.Scan(0, 0, motion, Medium(), {});
+  const auto in_left_count = std::count_if(clear.scan.points.begin(), clear.scan.points.end(), in_left);
+  ASSERT_GT(in_left_count, 10000);
+
+  LidarOcclusion black;
+  black.covers.push_back({left, 0.8, 0.0});
+  const LabeledScan a = lidar.Scan(0, 0, motion, Medium(), black);
+  EXPECT_EQ(a.stats.cover_returns, 0);
+  EXPECT_TRUE(std::none_of(a.scan.points.begin(), a.scan.points.end(), in_left));
+
+  LidarOcclusion far;
+  far.covers.push_back({left, 4.0, 0.8});
+  const LabeledScan b = lidar.Scan(0, 0, motion, Medium(), far);
+  ASSERT_EQ(b.scan.points.size(), clear.scan.points.size());
+  int covers = 0, walls = 0;
+  for (std::size_t i = 0; i < b.scan.points.size(); ++i) {
+    if (!in_left(b.scan.points[i])) continue;
+    const Eigen::Vector3d d = Xyz(b.scan.points[i]).normalized();
+    const Wall wall = RoomHit(kCentre, d);
+    if (std::abs(wall.range - 4.0) < 1e-3) continue;  // on the boundary: either is right
+    if (b.labels[i] == ReturnLabel::kSensorCover) {
+      ++covers;
+      EXPECT_GT(wall.range, 4.0);
+      EXPECT_NEAR(Xyz(b.scan.points[i]).norm(), 4.0, 1e-5);
+    } else {
+      ++walls;
+      EXPECT_EQ(b.labels[i], ReturnLabel::kHardTarget);
+      EXPECT_LT(wall.range, 4.0);
+    }
+  }
+  EXPECT_GT(covers, 1000);
+  EXPECT_GT(walls, 1000);
+
+  const auto cover_intensity = [&](const LidarOcclusion& o, const Medium& medium) {
+    const LabeledScan scan = lidar.Scan(0, 0, motion, medium, o);
+    double lo = 1e9, hi = -1e9;
+    int n = 0;
+    for (std::size_t i = 0; i < scan.scan.points.size(); ++i) {
+      if (scan.labels[i] != ReturnLabel::kSensorCover) continue;
+      lo = std::min(lo, static_cast<double>(scan.scan.points[i].intensity));
+      hi = std::max(hi, static_cast<double>(scan.scan.points[i].intensity));
+      ++n;
+    }
+    EXPECT_EQ(n, in_left_count);
+    return std::pair{lo, hi};
+  };
+  LidarOcclusion dim;
+  dim.covers.push_back({left, 0.8, 0.01});
+  LidarOcclusion dim_dirty = dim;
+  dim_dirty.dirt.push_back({left, 0.5});
+  const double i0 = 12000.0 * 0.01 / (0.8 * 0.8);
+  struct Case {
+    double expected;
+    const LidarOcclusion* occlusion;
+    Medium medium;
+  };
+  const std::vector<Case> cases = {{i0, &dim, Medium()},
+                                   {0.25 * i0, &dim_dirty, Medium()},
+                                   {i0 * std::exp(-2.0 * 0.3 * 0.8), &dim, Everywhere(0.3)}};
+  for (const Case& c : cases) {
+    const auto [lo, hi] = cover_intensity(*c.occlusion, c.medium);
+    EXPECT_NEAR(lo, c.expected, 0.5 + 1e-6);
+    EXPECT_NEAR(hi, c.expected, 0.5 + 1e-6);
+  }
+}
+
+// A return whose measured range falls below the minimum range is not
+// reported: with the medium returns' range jitter at 1 m (σ) in dust of
+// α = 2/m, where the medium's echoes peak within a metre of the sensor,
+// no point lies nearer than the 0.5 m minimum and none behind the sensor
+// (a point behind it would sit on the far side of its ring's cone).
+TEST(LidarTest, NoPointNearerThanTheMinimumRange) {
+  LidarConfig config = LidarPreset("os1_64");
+  config.medium_range_jitter_m = 1.0;
+  Lidar lidar(config, RoomMjcf(), "base", Pose::Identity(), 2);
+  const LabeledScan scan = lidar.Scan(0, 0, Motion(lidar.period(), kCentre), Everywhere(2.0), {});
+  ASSERT_GT(scan.stats.medium_returns, 1000);
+  for (const LidarPoint& p : scan.scan.points) {
+    EXPECT_GE(Xyz(p).norm(), config.min_range_m - 1e-6);
+    const double elevation = config.elevations_deg[static_cast<std::size_t>(p.ring)];
+    if (std::abs(elevation) > 1.0) {
+      EXPECT_GT(p.z * elevation, 0.0) << "ring " << p.ring;
+    }
+  }
+}
+
 // Wrapping sectors: from 135° counter-clockwise to -135° is the rear quarter.
 TEST(LidarTest, SectorsWrapAroundTheRear) {
   const LidarSector rear{135.0, -135.0, -10.0, 10.0};
