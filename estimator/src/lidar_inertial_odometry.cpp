@@ -693,11 +693,13 @@ void LidarInertialOdometry::AddLidar(const LidarScan& scan) {
     // no sample: a camera slower than the LiDAR leaves every other period
     // empty, and those zeros would restart the switch's on-window for ever.
     // A camera that stops delivering counts as contributing nothing.
-    const bool frame_due = vision_frames_ == 0 && last_vision_frame_t_ &&
-                           t_ref - *last_vision_frame_t_ < 3 * PeriodNs(tracker_ ? tracker_->camera().rate_hz : 0.0) / 2;
-    if (tracker_ && !frame_due) {
-      if (auto event = vision_switch_.Update(t_ref, vision_contribution.maxCoeff())) {
-        events_.push_back(std::move(*event));
+    if (tracker_) {
+      const bool frame_due = vision_frames_ == 0 && last_vision_frame_t_ &&
+                             t_ref - *last_vision_frame_t_ < 3 * PeriodNs(tracker_->camera().rate_hz) / 2;
+      if (!frame_due) {
+        if (auto event = vision_switch_.Update(t_ref, vision_contribution.maxCoeff())) {
+          events_.push_back(std::move(*event));
+        }
       }
     }
   }

@@ -319,6 +319,17 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   for (const auto& dirt : occlusion.dirt) {
     if (dirt.sector.Contains(ray.az_deg, ray.el_deg)) window *= dirt.transmission * dirt.transmission;
   }
+  // The medium's α segments along the ray out to `range_m` (into
+  // `segments`) and their two-way transmittance exp(-2 ∫α).
+  const auto two_way_transmittance = [&](double range_m) {
+    if (medium.empty()) return 1.0;
+    const Eigen::Vector3d dir(hit.dir[0], hit.dir[1], hit.dir[2]);
+    medium.Segments(hit.origin_W, dir, range_m, kLidarWavelengthNm, segments);
+    out.crossed = !segments.empty();
+    double tau = 0.0;
+    for (const auto& seg : segments) tau += seg.alpha * (seg.s1 - seg.s0);
+    return std::exp(-2.0 * tau);
+  };
   // A cover over the aperture ends the ray at the cover unless a target
   // lies nearer. Its return is shaded as a target facing the sensor: the
   // window's dirt and the medium in front of it attenuate it, and it must
@@ -332,15 +343,7 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
   }
   if (nearest != nullptr && !(std::isfinite(hit.distance) && hit.distance < nearest->range_m)) {
     const LidarOcclusion::Cover& cover = *nearest;
-    double transmittance = 1.0;
-    if (!medium.empty()) {
-      const Eigen::Vector3d dir(hit.dir[0], hit.dir[1], hit.dir[2]);
-      medium.Segments(hit.origin_W, dir, cover.range_m, kLidarWavelengthNm, segments);
-      out.crossed = !segments.empty();
-      double tau = 0.0;
-      for (const auto& seg : segments) tau += seg.alpha * (seg.s1 - seg.s0);
-      transmittance = std::exp(-2.0 * tau);
-    }
+    const double transmittance = two_way_transmittance(cover.range_m);
     const CounterRandom::Pair& n = hard_noise;
     const double i =
         config.intensity_scale * cover.reflectivity / (cover.range_m * cover.range_m) * transmittance * window;
@@ -356,17 +359,7 @@ RayResult Lidar::Impl::Shade(std::int64_t ray_id, const PatternRay& ray, const C
 
   const bool has_target = std::isfinite(hit.distance) && hit.distance <= config.max_range_m;
   const double target_range = has_target ? hit.distance : config.max_range_m;
-  double transmittance = 1.0;  // two-way, exp(-2 ∫α)
-  if (!medium.empty()) {
-    const Eigen::Vector3d dir(hit.dir[0], hit.dir[1], hit.dir[2]);
-    medium.Segments(hit.origin_W, dir, target_range, kLidarWavelengthNm, segments);
-    out.crossed = !segments.empty();
-    if (!segments.empty()) {
-      double tau = 0.0;
-      for (const auto& s : segments) tau += s.alpha * (s.s1 - s.s0);
-      transmittance = std::exp(-2.0 * tau);
-    }
-  }
+  const double transmittance = two_way_transmittance(target_range);
 
   // Candidates, measured with receiver noise (P_d = Φ((i - th) / σ)).
   Return hard_return, soft_return;
